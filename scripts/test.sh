@@ -35,7 +35,9 @@ step "wasm size budget"
 # 395,000 -> 412,000 with the wasm Monte Carlo exports (montecarlo_sample/montecarlo_summary: serde of
 # the draw and summary types, the LTCA/contact-map phase cache): 406,446 B measured on the merge
 # (margin 5,554 B = 1.4 %). Next cut: serde_json + serde_path_to_error in the wasm (~165 kB pre-opt).
-WASM_GZ_BUDGET=412000
+# 412,000 -> 413,000 with the page design map's exports (map_axes, map_plan, map_ste_p2p) and the
+# heat map's `flagged` cells: 406,446 (main c393579) -> 412,303 B measured (+5,857 B; margin 697 B).
+WASM_GZ_BUDGET=413000
 wasm_raw=$(wc -c < pkg/geardyn_bg.wasm)
 wasm_gz=$(gzip -9 < pkg/geardyn_bg.wasm | wc -c)
 printf 'wasm size: %s bytes raw, %s bytes gzip -9 (budget %s)\n' "$wasm_raw" "$wasm_gz" "$WASM_GZ_BUDGET"

@@ -49,10 +49,15 @@ impl MapAxis {
             ));
         };
         let name = name.trim();
+        let field = format!("{flag}.{name}");
+        Self::of_range(name, SweepRange::parse(range, &field)?, flag)
+    }
+
+    /// The axis `name` over `range` (as parsed from `NAME=start:end:step`); `flag` names the axis.
+    pub fn of_range(name: &str, range: SweepRange, flag: &str) -> Result<Self, GearError> {
         let parameter = SweepParameter::from_name(name)
             .ok_or_else(|| axis_error(flag, format!("unknown parameter '{name}'")))?;
-        let field = format!("{flag}.{name}");
-        let values = SweepRange::parse(range, &field)?.values(&field)?;
+        let values = range.values(&format!("{flag}.{name}"))?;
         Ok(Self { parameter, values })
     }
 }
@@ -70,6 +75,127 @@ pub fn overlap(a: SweepParameter, b: SweepParameter) -> bool {
         )
 }
 
+/// The display unit of an axis (the unit its `NAME=start:end:step` values are in; "" for a
+/// coefficient).
+pub fn axis_unit(p: SweepParameter) -> &'static str {
+    use SweepParameter::*;
+    match p {
+        BetaDeg | BetaStage1Deg | BetaStage2Deg => "°",
+        InputSpeedRpm => "rpm",
+        FaceWidthStage1Mm | FaceWidthStage2Mm => "mm",
+        TipReliefLengthStage1Mm | TipReliefLengthStage2Mm => "mm",
+        PinionProfileShiftStage1 | PinionProfileShiftStage2 => "",
+        TipReliefStage1Um | TipReliefStage2Um => "µm",
+        InputTorqueNm => "N·m",
+    }
+}
+
+/// The value an axis has in `base`, in its display unit (β of both stages: stage 1's; tip relief:
+/// the stage's pinion's, as the axis sets both gears of the stage to one value).
+pub fn axis_value(base: &ReducerParams, p: SweepParameter) -> f64 {
+    use SweepParameter::*;
+    let st = |i: usize| &base.stages[i];
+    match p {
+        BetaDeg | BetaStage1Deg => st(0).beta_rad.to_degrees(),
+        BetaStage2Deg => st(1).beta_rad.to_degrees(),
+        InputSpeedRpm => base.operating.input_speed_rpm,
+        FaceWidthStage1Mm => st(0).face_width_m * 1e3,
+        FaceWidthStage2Mm => st(1).face_width_m * 1e3,
+        PinionProfileShiftStage1 => st(0).pinion.x_n,
+        PinionProfileShiftStage2 => st(1).pinion.x_n,
+        TipReliefStage1Um => st(0).pinion.flank.tip_relief_m * 1e6,
+        TipReliefStage2Um => st(1).pinion.flank.tip_relief_m * 1e6,
+        TipReliefLengthStage1Mm => st(0).pinion.flank.tip_relief_length_m * 1e3,
+        TipReliefLengthStage2Mm => st(1).pinion.flank.tip_relief_length_m * 1e3,
+        InputTorqueNm => base.operating.input_torque_nm,
+    }
+}
+
+/// One axis as a map set-up offers it: the parameter, its unit, its value in the base design and a
+/// default range around it (display units; about five values).
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify))]
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(target_arch = "wasm32", tsify(rename = "MapAxisInfo"))]
+pub struct AxisInfo {
+    pub parameter: SweepParameter,
+    pub unit: &'static str,
+    pub value: f64,
+    pub start: f64,
+    pub end: f64,
+    pub step: f64,
+}
+
+/// `v` rounded to two significant digits: k · 10^n or k / 10^n with k and 10^n exact integers,
+/// so the result is the double nearest the decimal (`7.0`, not `7.000000000000001`).
+fn two_digits(v: f64) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let n = v.abs().log10().floor() as i32 - 1;
+    if n >= 0 {
+        let p = 10f64.powi(n);
+        (v / p).round() * p
+    } else {
+        let p = 10f64.powi(-n);
+        (v * p).round() / p
+    }
+}
+
+/// Every axis ([`SweepParameter::ALL`]) with its default range for `base`: β 9…24° step 3 (the
+/// seed's range); speed, face width and torque 0.5…1.5 × (face width 0.6…1.4 ×) the base value in
+/// quarter (fifth) steps, two significant digits; pinion profile shift the base ± 0.4 in steps of
+/// 0.2 (kept inside the valid x_n range); tip relief 0…40 µm step 10 and its length 0…m_n step
+/// m_n/4 (on a base without relief, a relief amount needs a length, and a length an amount).
+pub fn axis_defaults(base: &ReducerParams) -> Vec<AxisInfo> {
+    use crate::params::limits::{X_N_MAX, X_N_MIN};
+    use SweepParameter::*;
+    SweepParameter::ALL
+        .iter()
+        .map(|&p| {
+            let v = axis_value(base, p);
+            let around = |lo: f64, hi: f64, n: f64, fallback: [f64; 3]| {
+                if v.is_finite() && v != 0.0 {
+                    let (a, b) = (two_digits(lo * v), two_digits(hi * v));
+                    let (a, b) = (a.min(b), a.max(b));
+                    [a, b, two_digits((b - a) / n)]
+                } else {
+                    fallback
+                }
+            };
+            let [start, end, step] = match p {
+                BetaDeg | BetaStage1Deg | BetaStage2Deg => [9.0, 24.0, 3.0],
+                InputSpeedRpm => around(0.5, 1.5, 4.0, [500.0, 6000.0, 500.0]),
+                InputTorqueNm => around(0.5, 1.5, 4.0, [50.0, 150.0, 25.0]),
+                FaceWidthStage1Mm | FaceWidthStage2Mm => around(0.6, 1.4, 4.0, [10.0, 50.0, 10.0]),
+                PinionProfileShiftStage1 | PinionProfileShiftStage2 => {
+                    let c = (v * 100.0).round() / 100.0;
+                    let a = (c - 0.4).max(X_N_MIN);
+                    let b = (c + 0.4).min(X_N_MAX);
+                    [
+                        (a * 100.0).round() / 100.0,
+                        (b * 100.0).round() / 100.0,
+                        0.2,
+                    ]
+                }
+                TipReliefStage1Um | TipReliefStage2Um => [0.0, 40.0, 10.0],
+                TipReliefLengthStage1Mm | TipReliefLengthStage2Mm => {
+                    let s = usize::from(p == TipReliefLengthStage2Mm);
+                    let m = two_digits(base.stages[s].m_n_m * 1e3);
+                    [0.0, m, two_digits(m / 4.0)]
+                }
+            };
+            AxisInfo {
+                parameter: p,
+                unit: axis_unit(p),
+                value: v,
+                start,
+                end,
+                step,
+            }
+        })
+        .collect()
+}
+
 /// A checked map: two axes on different parameters, at most [`MAX_CELLS`] cells.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MapPlan {
@@ -80,7 +206,11 @@ pub struct MapPlan {
 impl MapPlan {
     /// Parse and check both axes (`--x`, `--y` texts) before any work starts.
     pub fn new(x: &str, y: &str) -> Result<Self, GearError> {
-        let (x, y) = (MapAxis::parse(x, "--x")?, MapAxis::parse(y, "--y")?);
+        Self::of_axes(MapAxis::parse(x, "--x")?, MapAxis::parse(y, "--y")?)
+    }
+
+    /// Check two axes (the x axis named `--x`, the y axis `--y` in errors).
+    pub fn of_axes(x: MapAxis, y: MapAxis) -> Result<Self, GearError> {
         if overlap(x.parameter, y.parameter) {
             return Err(axis_error(
                 "--y",
@@ -319,5 +449,40 @@ mod tests {
         assert!(MapPlan::new("beta_stage1_deg=0:99:1", "beta_stage2_deg=0:99:1").is_ok());
         let e = err("beta_stage1_deg=0:100:1", "beta_stage2_deg=0:99:1");
         assert!(matches!(e, GearError::InvalidParameter { value, .. } if value == 10_100.0));
+    }
+
+    #[test]
+    fn every_axis_has_a_unit_and_a_default_range_the_core_accepts() {
+        let base = crate::presets::ev_reducer();
+        let axes = axis_defaults(&base);
+        assert_eq!(axes.len(), SweepParameter::ALL.len());
+        let by = |p: SweepParameter| axes.iter().find(|a| a.parameter == p).unwrap();
+        use SweepParameter::*;
+        // The preset (reference/ev-reducer.md): b₁ = 35 mm, x_n = 0, no relief, 100 N·m.
+        let b1 = by(FaceWidthStage1Mm);
+        assert_eq!((b1.unit, b1.value), ("mm", 35.0));
+        assert_eq!((b1.start, b1.end, b1.step), (21.0, 49.0, 7.0));
+        let t = by(InputTorqueNm);
+        assert_eq!((t.unit, t.start, t.end, t.step), ("N·m", 50.0, 150.0, 25.0));
+        let x2 = by(PinionProfileShiftStage2);
+        assert_eq!((x2.unit, x2.start, x2.end, x2.step), ("", -0.4, 0.4, 0.2));
+        assert_eq!(by(BetaStage1Deg).unit, "°");
+        assert_eq!(by(TipReliefStage1Um).unit, "µm");
+        for a in &axes {
+            // Each default parses as an axis, holds 4…8 values with the base value among them when
+            // it is inside the range, and both ends give a parameter set that validates.
+            let text = format!("{}={}:{}:{}", a.parameter.name(), a.start, a.end, a.step);
+            let ax = MapAxis::parse(&text, "--x").unwrap();
+            assert!(
+                (4..=8).contains(&ax.values.len()),
+                "{text}: {:?}",
+                ax.values
+            );
+            for v in [a.start, a.end] {
+                let p = sweep::apply(&base, a.parameter, v).unwrap();
+                assert!(p.validate().is_ok(), "{text} at {v}: {:?}", p.validate());
+            }
+            assert!(a.value.is_finite());
+        }
     }
 }

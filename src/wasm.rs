@@ -988,3 +988,57 @@ pub fn montecarlo_summary(
             .and_then(|r| r.summary(&d))
     }))
 }
+
+// ---- Design map (issue 12, branch mapmore): the page map's axes, plan and STE measure ----
+
+/// Every map axis the core accepts (`geardyn map --x NAME=…`): its unit, its value in `params`
+/// and a default range around it (display units), in [`crate::sweep::SweepParameter::ALL`] order.
+#[wasm_bindgen(unchecked_return_type = "MapAxisInfo[]")]
+pub fn map_axes(
+    #[wasm_bindgen(unchecked_param_type = "ReducerParams")] params: JsValue,
+) -> Result<JsValue, JsValue> {
+    to_js(params_of(&params).map(|p| crate::map::axis_defaults(&p)))
+}
+
+/// The checked plan of a map over `x` from `x_start` to `x_end` by `x_step` and likewise `y` (the
+/// axes of `geardyn map --x NAME=start:end:step --y …`, display units; the values start + i · step,
+/// end inclusive within 1e-9 of a step): `{x: {parameter, values}, y: …}`, or the CLI's typed
+/// error naming `--x…`/`--y…` (unknown or overlapping parameters, a NaN, empty or inverted range,
+/// more than 10,000 cells) before any work.
+#[allow(clippy::too_many_arguments)]
+#[wasm_bindgen(
+    unchecked_return_type = "{x: {parameter: SweepParameter, values: number[]}, y: {parameter: SweepParameter, values: number[]}}"
+)]
+pub fn map_plan(
+    #[wasm_bindgen(unchecked_param_type = "SweepParameter")] x: &str,
+    x_start: f64,
+    x_end: f64,
+    x_step: f64,
+    #[wasm_bindgen(unchecked_param_type = "SweepParameter")] y: &str,
+    y_start: f64,
+    y_end: f64,
+    y_step: f64,
+) -> Result<JsValue, JsValue> {
+    use crate::map::{MapAxis, MapPlan};
+    use crate::sweep::SweepRange;
+    let range = |start, end, step| SweepRange { start, end, step };
+    to_js(
+        MapAxis::of_range(x, range(x_start, x_end, x_step), "--x").and_then(|ax| {
+            MapAxis::of_range(y, range(y_start, y_end, y_step), "--y")
+                .and_then(|ay| MapPlan::of_axes(ax, ay))
+        }),
+    )
+}
+
+/// STE p2p of each stage at the design load [m], `[stage 1, stage 2]`: the map's `ste_p2p`
+/// measure (`crate::map::ste_p2p_m` with the default LTCA options, as `geardyn map --measure
+/// ste_p2p`).
+#[wasm_bindgen(unchecked_return_type = "[number, number]")]
+pub fn map_ste_p2p(
+    #[wasm_bindgen(unchecked_param_type = "ReducerParams")] params: JsValue,
+) -> Result<JsValue, JsValue> {
+    to_js(
+        design_of(&params)
+            .and_then(|d| crate::map::ste_p2p_m(&d, &crate::ltca::LtcaOptions::default())),
+    )
+}

@@ -5,6 +5,8 @@
 //! (`values[iy · nx + ix]`), the value's label with its unit (`"p [MPa]"`), an optional colour
 //! range, and marker points with labels ("optimum ★", "design load"). A missing or non-finite
 //! value (`None`, JSON `null`, NaN) is drawn as a hatched grey cell, never as a colour. The
+//! `flagged` cells (e.g. a design map's constraint violations) keep their colour under a
+//! cross-hatch the other way (white under dark lines, so it reads on every colour). The
 //! colour scale (viridis, 9 stops of matplotlib's table, linear between them) is drawn as a bar at
 //! the right of the plot area with its range and the value's label above it. Cell edges lie
 //! halfway between centres; the outer cells extend by half their neighbour's spacing, and the axes
@@ -51,6 +53,10 @@ pub struct HeatMap {
     pub range: Option<[f64; 2]>,
     #[cfg_attr(target_arch = "wasm32", tsify(type = "HeatMapPoint[]"))]
     pub points: Vec<HeatPoint>,
+    /// Empty (no cell flagged) or nx · ny flags, y-major: a flagged cell with a value is drawn in
+    /// its colour under a cross-hatch (a missing cell stays grey-hatched).
+    #[cfg_attr(target_arch = "wasm32", tsify(type = "ArrayLike<boolean>"))]
+    pub flagged: Vec<bool>,
 }
 
 /// A heat map as drawn (in the chart frame).
@@ -63,6 +69,8 @@ pub struct HeatFrame {
     /// Cells drawn in colour / hatched (missing or non-finite).
     pub cells_drawn: usize,
     pub cells_missing: usize,
+    /// Cells drawn in colour under the cross-hatch of `flagged`.
+    pub cells_flagged: usize,
     /// The colour range `[lo, hi]` in the value's unit.
     pub value_range: [f64; 2],
     pub value_label: String,
@@ -84,6 +92,8 @@ pub struct Cell {
     pub y: f64,
     /// `None` for a missing cell.
     pub value: Option<f64>,
+    /// The cell is flagged (`HeatMap::flagged`).
+    pub flagged: bool,
     pub value_label: String,
     pub unit: String,
 }
@@ -95,6 +105,7 @@ pub(super) struct Grid {
     pub xe: Vec<f64>,
     pub ye: Vec<f64>,
     pub values: Vec<Option<f64>>,
+    pub flagged: Vec<bool>,
     pub label: String,
     pub lo: f64,
     pub hi: f64,
@@ -162,6 +173,15 @@ impl Grid {
                 ),
             });
         }
+        if !(h.flagged.is_empty() || h.flagged.len() == n) {
+            return Err(PlotError::Invalid {
+                name: "heatmap.flagged".into(),
+                message: format!(
+                    "has {} flags, the grid {n} cells (or none)",
+                    h.flagged.len()
+                ),
+            });
+        }
         let values: Vec<Option<f64>> = h
             .values
             .into_iter()
@@ -208,6 +228,7 @@ impl Grid {
             x: h.x,
             y: h.y,
             values,
+            flagged: h.flagged,
             label: h.value_label,
             lo,
             hi,
@@ -221,6 +242,10 @@ impl Grid {
 
     pub(super) fn y_range(&self) -> (f64, f64) {
         (self.ye[0], self.ye[self.ye.len() - 1])
+    }
+
+    fn is_flagged(&self, i: usize) -> bool {
+        self.flagged.get(i).copied().unwrap_or(false)
     }
 
     /// The cell holding (x, y), if any.
@@ -239,6 +264,7 @@ impl Grid {
             x: self.x[ix],
             y: self.y[iy],
             value: self.values[iy * self.x.len() + ix],
+            flagged: self.is_flagged(iy * self.x.len() + ix),
             value_label: self.label.clone(),
             unit: super::unit_of(&self.label),
         })
@@ -275,6 +301,7 @@ pub fn viridis(t: f64) -> RGBColor {
 
 const MISSING_BG: RGBColor = RGBColor(236, 236, 236);
 const HATCH: RGBColor = RGBColor(150, 150, 150);
+const FLAG_INK: RGBColor = RGBColor(40, 40, 40);
 
 /// 45° hatch lines over the pixel rectangle (x0, y0)–(x1, y1), `d` px apart.
 fn hatch_lines(x0: i32, y0: i32, x1: i32, y1: i32, d: i32) -> Vec<[(i32, i32); 2]> {
@@ -304,16 +331,18 @@ fn hatch_lines(x0: i32, y0: i32, x1: i32, y1: i32, d: i32) -> Vec<[(i32, i32); 2
 
 impl Grid {
     /// Draw the cells (under the series) on the plotting area; `to_px` maps data to its pixels.
-    /// Returns (cells drawn, cells missing).
+    /// Returns (cells drawn, cells missing, cells flagged).
     pub(super) fn draw_cells<DB: DrawingBackend>(
         &self,
         area: &DrawingArea<DB, Shift>,
         to_px: &dyn Fn(f64, f64) -> (i32, i32),
         s: f64,
-    ) -> Result<(usize, usize), PlotError> {
+    ) -> Result<(usize, usize, usize), PlotError> {
         let nx = self.x.len();
         let span = self.hi - self.lo;
-        let (mut drawn, mut missing) = (0, 0);
+        let (mut drawn, mut missing, mut flagged) = (0, 0, 0);
+        let under = ShapeStyle::from(WHITE).stroke_width((2.0 * s).round().max(2.0) as u32);
+        let over = ShapeStyle::from(FLAG_INK).stroke_width(s.round().max(1.0) as u32);
         let hatch = ShapeStyle::from(HATCH).stroke_width(s.round().max(1.0) as u32);
         for iy in 0..self.y.len() {
             for ix in 0..nx {
@@ -327,6 +356,18 @@ impl Grid {
                         area.draw(&Rectangle::new([(x0, y0), (x1, y1)], c.filled()))
                             .map_err(draw_err)?;
                         drawn += 1;
+                        if self.is_flagged(iy * nx + ix) {
+                            // the other diagonal: mirror the 45° lines about the cell's centre
+                            let d = (7.0 * s).round().max(4.0) as i32;
+                            for seg in hatch_lines(x0, y0, x1, y1, d) {
+                                let m: Vec<(i32, i32)> =
+                                    seg.iter().map(|&(x, y)| (x0 + x1 - x, y)).collect();
+                                area.draw(&PathElement::new(m.clone(), under))
+                                    .map_err(draw_err)?;
+                                area.draw(&PathElement::new(m, over)).map_err(draw_err)?;
+                            }
+                            flagged += 1;
+                        }
                     }
                     None => {
                         area.draw(&Rectangle::new([(x0, y0), (x1, y1)], MISSING_BG.filled()))
@@ -341,7 +382,7 @@ impl Grid {
                 }
             }
         }
-        Ok((drawn, missing))
+        Ok((drawn, missing, flagged))
     }
 
     /// Draw the marked points (over the series) with their labels; returns the labels placed.

@@ -1070,13 +1070,14 @@ impl Chart {
             }
         }
         let heat = match (&self.grid, cells) {
-            (Some(g), Some((drawn, missing))) => {
+            (Some(g), Some((drawn, missing, flagged))) => {
                 labels.extend(g.draw_points(&area, &to_px, s, kind, m)?);
                 Some(HeatFrame {
                     nx: g.x.len(),
                     ny: g.y.len(),
                     cells_drawn: drawn,
                     cells_missing: missing,
+                    cells_flagged: flagged,
                     value_range: [g.lo, g.hi],
                     value_label: g.label.clone(),
                     value_unit: unit_of(&g.label),

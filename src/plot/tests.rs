@@ -466,6 +466,7 @@ fn heat_spec(values: Vec<Option<f64>>) -> ChartSpec {
                 label: "optimum ★".into(),
                 kind: Some("optimum".into()),
             }],
+            flagged: vec![],
         }),
         ..ChartSpec::default()
     }
@@ -536,6 +537,34 @@ fn missing_heatmap_cells_are_hatched_not_coloured() {
 }
 
 #[test]
+fn flagged_heatmap_cells_keep_their_colour_under_a_cross_hatch() {
+    let full = super::svg(heat_spec(ramp_values()), &figure()).unwrap().0;
+    let mut spec = heat_spec(ramp_values());
+    let h = spec.heatmap.as_mut().unwrap();
+    h.values[0] = None; // missing and flagged: stays a missing (grey-hatched) cell
+    h.flagged = (0..12).map(|k| k == 0 || k == 4 || k == 11).collect();
+    let (svg, frame) = super::svg(spec, &figure()).unwrap();
+    let hf = frame.heatmap.unwrap();
+    assert_eq!(
+        (hf.cells_drawn, hf.cells_missing, hf.cells_flagged),
+        (11, 1, 2)
+    );
+    // Flagged cells keep their colour: cell 11 (the highest, 210) is still viridis(1).
+    assert_eq!(rects_filled(&svg, &hex(heatmap::viridis(1.0))), 1);
+    assert_eq!(rects_filled(&svg, "#ECECEC"), 1);
+    // The cross-hatch: dark lines over white ones, none on the unflagged map.
+    let flag = |t: &str| t.matches("stroke=\"#282828\"").count();
+    assert!(flag(&svg) >= 2 * 3, "flag hatch lines: {}", flag(&svg));
+    assert_eq!(flag(&full), 0);
+    // The readout names the flag; a flag list of the wrong length is a typed error.
+    let mut spec = heat_spec(ramp_values());
+    spec.heatmap.as_mut().unwrap().flagged = vec![true; 5];
+    assert!(
+        matches!(Chart::new(spec), Err(PlotError::Invalid { name, .. }) if name == "heatmap.flagged")
+    );
+}
+
+#[test]
 fn heatmap_readout_gives_the_cell_under_the_cursor() {
     let mut chart = Chart::new(heat_spec(ramp_values())).unwrap();
     assert!(
@@ -570,6 +599,7 @@ fn heatmap_readout_gives_the_cell_under_the_cursor() {
     assert_eq!((c.ix, c.iy, c.x, c.y), (1, 2, 10.0, 3.0));
     assert_eq!(c.value, Some(190.0));
     assert_eq!(c.unit, "N/mm");
+    assert!(!c.flagged);
     // Just across the edge x = 15 → the next cell.
     let c = chart
         .readout_at(px(15.2), Some(py(2.9)))
