@@ -24,7 +24,8 @@
 //                           time series off, spectra off ('off'), only each stage's DTE spectrum
 //                           ('dte', as a speed sweep's point) or as the parameters say ('keep');
 //                           measures: true replaces the report by its map measures (www/map.js
-//                           cellMeasures). Emits one 'point' message {index, x, point: {x, y?, result
+//                           cellMeasures); with ste: true also the STE p2p per stage (wasm
+//                           map_ste_p2p: point.ste_p2p_m [m] or null + ste_error, ste_ms). Emits one 'point' message {index, x, point: {x, y?, result
 //                           | measures, error}, elapsed_ms} (none when cancelled), then the result
 //                           {ok: {index, cancelled}}; progress {point: index, point_fraction, phase}
 //          kind 'validation': {}                 the core's validation checks ({ok: [check…]})
@@ -185,8 +186,9 @@ const handlers = {
     const [x, y] = axes.map((a) => a[1]);
     const t0 = performance.now();
     let env;
+    let p;
     try {
-      let p = msg.params;
+      p = msg.params;
       for (const [parameter, v] of axes) {
         const pe = call(() => wasm.sweep_point_params(p, parameter, v));
         if (pe.error) throw Object.assign(new Error(pe.error.message), { envelope: pe });
@@ -206,7 +208,18 @@ const handlers = {
     const at = axes.length > 1 ? { x, y } : { x };
     let point;
     if (env.error) point = { ...at, result: null, error: env.error };
-    else if (msg.measures === true) point = { ...at, measures: cellMeasures(env.ok), error: null };
+    else if (msg.measures === true) {
+      point = /** @type {any} */ ({ ...at, measures: cellMeasures(env.ok), error: null });
+      // ste: true (a design map's STE p2p measure): the LTCA of both stages at the design load
+      // (wasm map_ste_p2p = src/map.rs ste_p2p_m), its failure kept to the cell (ste_error).
+      if (msg.ste === true) {
+        const t = performance.now();
+        const se = call(() => wasm.map_ste_p2p(p));
+        point.ste_p2p_m = se.ok ?? null;
+        if (se.error) point.ste_error = se.error;
+        point.ste_ms = performance.now() - t;
+      }
+    }
     else if (msg.spectra === 'dte') {
       const { result, dte } = takeDteSpectra(env.ok);
       point = { ...at, result: dte ? { ...result, spectra: { stages: dte } } : result, error: null };

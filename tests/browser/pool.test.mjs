@@ -254,10 +254,11 @@ test('studies: a 10,000-cell map (100 × 100, cells from a stand-in pool) keeps 
           for (let k = 0; k < 500 && i < tasks.length && !stop; k++, i++) {
             const [[, x], [, y]] = tasks[i].axes;
             const v = 1e-7 * (1 + Math.sin(x / 7) * Math.cos(y / 900));
-            const m = { tau: 0.1, delta_k: 1e6, rms_dynamic_force_x: 10, dte_amplitude_1x: v };
+            // the shape of www/map.js cellMeasures (the core's DesignMeasures) and the STE p2p
+            const m = { tau: 0.1, delta_k_n_per_m: 1e6, rms_dynamic_force_x_n: 10, rms_dynamic_force_z_n: 5, dte_amplitude_1x_m: v };
             onPoint(i, i % 97 === 0
               ? { x, y, measures: null, error: { kind: 'InvalidParameter', parameter: 'stages[0].beta_rad', message: 'stand-in' } }
-              : { x, y, measures: { stages: [m, m], shaft_axial_force: 100, outcome: 'Completed' }, error: null });
+              : { x, y, measures: { stages: [m, m], rms_mesh_force_n: [20, 30], kv: [1.1, 1.2], eps_gamma: [2.5, 2.4], intermediate_shaft_axial_n: 100, outcome: 'Completed' }, ste_p2p_m: [v, v], error: null });
           }
           onProgress({ done: i, total: tasks.length, fraction: i / tasks.length, running: [] });
           if (i < tasks.length && !stop) setTimeout(batch, 0);
@@ -295,6 +296,11 @@ test('studies: a 10,000-cell map (100 × 100, cells from a stand-in pool) keeps 
   t.diagnostic(`10,000-cell map streamed and drawn in ${secs.toFixed(1)} s (stand-in pool); JS heap ${heap0 !== null ? `${(heap0 / 1e6).toFixed(1)} → ${(heap1 / 1e6).toFixed(1)} MB` : 'n/a'}`);
   if (heap0 !== null) assert.ok(heap1 - heap0 < 100e6, `heap grew ${((heap1 - heap0) / 1e6).toFixed(1)} MB`);
   await (await page.$('#fig-map')).screenshot({ path: join(RESULTS, 'studies-map-10000.png') });
+  // A constraint every valid stand-in cell violates (|F_a| = 100 N > 50 N): all of them cross-hatched.
+  await page.fill('#map-max-axial', '50');
+  await page.waitForFunction((n) => document.querySelector('#map-chart').chartView?.frame?.heatmap?.cells_flagged === n, 10000 - invalid, { timeout: 60_000 });
+  assert.equal(await page.getAttribute('#map-study', 'data-violating'), String(10000 - invalid));
+  assert.equal(await page.getAttribute('#map-optimum', 'data-cell'), null, 'no feasible cell, no optimum');
   assert.deepEqual(problems, []);
   await context.close();
 });
