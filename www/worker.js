@@ -25,7 +25,8 @@
 //                           ('dte', as a speed sweep's point) or as the parameters say ('keep');
 //                           measures: true replaces the report by its map measures (www/map.js
 //                           cellMeasures); with ste: true also the STE p2p per stage (wasm
-//                           map_ste_p2p: point.ste_p2p_m [m] or null + ste_error, ste_ms). Emits one 'point' message {index, x, point: {x, y?, result
+//                           map_ste_p2p: point.ste_p2p_m [m] or null + ste_error, ste_ms).
+//                           Emits one 'point' message {index, x, point: {x, y?, result
 //                           | measures, error}, elapsed_ms} (none when cancelled), then the result
 //                           {ok: {index, cancelled}}; progress {point: index, point_fraction, phase}
 //          kind 'validation': {}                 the core's validation checks ({ok: [check…]})
@@ -219,8 +220,7 @@ const handlers = {
         if (se.error) point.ste_error = se.error;
         point.ste_ms = performance.now() - t;
       }
-    }
-    else if (msg.spectra === 'dte') {
+    } else if (msg.spectra === 'dte') {
       const { result, dte } = takeDteSpectra(env.ok);
       point = { ...at, result: dte ? { ...result, spectra: { stages: dte } } : result, error: null };
     } else {
