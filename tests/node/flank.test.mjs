@@ -6,15 +6,11 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync } from 'node:fs';
-import { dirname, join, resolve } from 'node:path';
-import { fileURLToPath } from 'node:url';
 import { overlay } from '../../www/share.js';
 import { withFlankKeys, pruneFlanks, FLANK_DEFAULT } from '../../www/fields.js';
+import { loadWasm } from './common.mjs';
 
-const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '..', '..');
-const wasm = await import(join(ROOT, 'pkg', 'geardyn.js'));
-await wasm.default({ module_or_path: readFileSync(join(ROOT, 'pkg', 'geardyn_bg.wasm')) });
+const wasm = await loadWasm();
 
 const thrown = (f) => {
   try {

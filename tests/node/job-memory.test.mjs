@@ -6,23 +6,17 @@
 // not grow it beyond a small bound once one job's worth is allocated.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFile } from 'node:fs/promises';
-import { fileURLToPath } from 'node:url';
-import path from 'node:path';
 import v8 from 'node:v8';
 import vm from 'node:vm';
+import { loadWasm } from './common.mjs';
 
-const root = path.join(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 const MB = 1024 * 1024;
 // Allowed growth of the wasm memory for 50 more jobs (one job's buffers are ~2.9 MB).
 const BOUND = 16 * MB;
 
 async function load() {
-  const wasm = await import(path.join(root, 'pkg', 'geardyn.js'));
-  const exports = await wasm.default({
-    module_or_path: await readFile(path.join(root, 'pkg', 'geardyn_bg.wasm')),
-  });
-  return { wasm, memory: exports.memory };
+  const wasm = await loadWasm();
+  return { wasm, memory: (await wasm.default()).memory };
 }
 
 test('50 cancelled, finished, freed or dropped SimulationJobs keep wasm memory bounded', async () => {

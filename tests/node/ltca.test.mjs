@@ -7,52 +7,19 @@
 // and asserts a relative difference ≤ 1e-12 on every number.
 import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFile, writeFile, mkdtemp } from 'node:fs/promises';
-import { execFileSync } from 'node:child_process';
+import { writeFile, mkdtemp } from 'node:fs/promises';
 import { tmpdir } from 'node:os';
-import { fileURLToPath } from 'node:url';
 import path from 'node:path';
+import { loadWasm, buildCli, cliJson, compare } from './common.mjs';
 
-const root = path.join(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
-const cli = path.join(root, 'target', 'release', 'geardyn');
 let wasm;
 
 before(async () => {
-  // A no-op when the release CLI is up to date (scripts/test.sh's cargo steps build the debug one).
-  execFileSync('cargo', ['build', '--release', '--quiet', '--bin', 'geardyn'], { cwd: root, stdio: 'inherit' });
-  wasm = await import(path.join(root, 'pkg', 'geardyn.js'));
-  await wasm.default({ module_or_path: await readFile(path.join(root, 'pkg', 'geardyn_bg.wasm')) });
+  buildCli();
+  wasm = await loadWasm();
 });
 
-function runCli(args) {
-  return JSON.parse(execFileSync(cli, ['ltca', '--json', ...args], { cwd: root, encoding: 'utf8', maxBuffer: 64 << 20 }));
-}
-
-/** Every leaf of `a` and `b` by path; numbers compared by relative difference. */
-function compare(a, b, where = '', out = { leaves: 0, bitwise: 0, maxRel: 0, at: '' }) {
-  if (typeof a === 'number' && typeof b === 'number') {
-    out.leaves += 1;
-    if (Object.is(a, b)) {
-      out.bitwise += 1;
-    } else {
-      const rel = Math.abs(a - b) / Math.max(Math.abs(a), Math.abs(b), 1e-300);
-      if (rel > out.maxRel) Object.assign(out, { maxRel: rel, at: `${where}: ${a} vs ${b}` });
-    }
-    return out;
-  }
-  if (Array.isArray(a)) {
-    assert.ok(Array.isArray(b) && a.length === b.length, `${where}: array lengths ${a.length} vs ${b?.length}`);
-    a.forEach((v, i) => compare(v, b[i], `${where}[${i}]`, out));
-    return out;
-  }
-  if (a && typeof a === 'object') {
-    assert.deepEqual(Object.keys(b).sort(), Object.keys(a).sort(), `${where}: keys`);
-    for (const k of Object.keys(a)) compare(a[k], b[k], `${where}.${k}`, out);
-    return out;
-  }
-  assert.equal(b, a, where);
-  return out;
-}
+const runCli = (args) => cliJson(['ltca', '--json', ...args]);
 
 function assertSame(native, js, label) {
   const c = compare(native, js);

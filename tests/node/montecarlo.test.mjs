@@ -8,56 +8,17 @@
 // order-independent stats), and so does the summary of the samples in reverse order.
 import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFile } from 'node:fs/promises';
-import { execFileSync } from 'node:child_process';
-import { fileURLToPath } from 'node:url';
-import path from 'node:path';
+import { loadWasm, buildCli, cliJson, compare } from './common.mjs';
 
-const root = path.join(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
-const cli = path.join(root, 'target', 'release', 'geardyn');
 const request = { grade: 6, samples: 4, seed: 1 };
 let wasm;
 let native;
 
 before(async () => {
-  // A no-op when the release CLI is up to date (scripts/test.sh's cargo steps build the debug one).
-  execFileSync('cargo', ['build', '--release', '--quiet', '--bin', 'geardyn'], { cwd: root, stdio: 'inherit' });
-  wasm = await import(path.join(root, 'pkg', 'geardyn.js'));
-  await wasm.default({ module_or_path: await readFile(path.join(root, 'pkg', 'geardyn_bg.wasm')) });
-  native = JSON.parse(
-    execFileSync(cli, ['montecarlo', '--grade', '6', '--samples', '4', '--seed', '1', '--json', '--threads', '1'], {
-      cwd: root,
-      encoding: 'utf8',
-      maxBuffer: 64 << 20,
-    }),
-  );
+  buildCli();
+  wasm = await loadWasm();
+  native = cliJson(['montecarlo', '--grade', '6', '--samples', '4', '--seed', '1', '--json', '--threads', '1']);
 });
-
-/** Every leaf of `a` and `b` by path; numbers compared by relative difference. */
-function compare(a, b, where = '', out = { leaves: 0, bitwise: 0, maxRel: 0, at: '' }) {
-  if (typeof a === 'number' && typeof b === 'number') {
-    out.leaves += 1;
-    if (Object.is(a, b)) {
-      out.bitwise += 1;
-    } else {
-      const rel = Math.abs(a - b) / Math.max(Math.abs(a), Math.abs(b), 1e-300);
-      if (rel > out.maxRel) Object.assign(out, { maxRel: rel, at: `${where}: ${a} vs ${b}` });
-    }
-    return out;
-  }
-  if (Array.isArray(a)) {
-    assert.ok(Array.isArray(b) && a.length === b.length, `${where}: array lengths ${a.length} vs ${b?.length}`);
-    a.forEach((v, i) => compare(v, b[i], `${where}[${i}]`, out));
-    return out;
-  }
-  if (a && typeof a === 'object') {
-    assert.deepEqual(Object.keys(b).sort(), Object.keys(a).sort(), `${where}: keys`);
-    for (const k of Object.keys(a)) compare(a[k], b[k], `${where}.${k}`, out);
-    return out;
-  }
-  assert.equal(b, a, where);
-  return out;
-}
 
 test('montecarlo_sample 0…3: the CLI draws bitwise, the measures within 1e-12', () => {
   const p = wasm.preset('ev-reducer');

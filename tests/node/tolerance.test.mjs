@@ -5,22 +5,16 @@
 // native give the same bits: compared with Object.is.
 import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFile } from 'node:fs/promises';
-import { execFileSync } from 'node:child_process';
-import { fileURLToPath } from 'node:url';
-import path from 'node:path';
+import { loadWasm, buildCli, cliJson } from './common.mjs';
 
-const root = path.join(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
-const cli = path.join(root, 'target', 'release', 'geardyn');
 let wasm;
 
 before(async () => {
-  execFileSync('cargo', ['build', '--release', '--quiet', '--bin', 'geardyn'], { cwd: root, stdio: 'inherit' });
-  wasm = await import(path.join(root, 'pkg', 'geardyn.js'));
-  await wasm.default({ module_or_path: await readFile(path.join(root, 'pkg', 'geardyn_bg.wasm')) });
+  buildCli();
+  wasm = await loadWasm();
 });
 
-const tolerances = (args) => JSON.parse(execFileSync(cli, ['tolerances', '--json', ...args], { cwd: root, encoding: 'utf8' }));
+const tolerances = (args) => cliJson(['tolerances', '--json', ...args]);
 
 test('every gear: the same tolerances and the same draw bits as the CLI', () => {
   const params = wasm.preset('ev-reducer');
