@@ -17,20 +17,14 @@ import { ChartView, drawCharts } from '../results.js';
 import { formatFixed } from '../units.js';
 import { csvText, download, fileName, attachChartExport, exportMessage } from '../export.js';
 import { ResultSlot } from '../result-slot.js';
+import { sentence } from '../page.js';
+import { TabView, el, fin, legendAfter } from './view.js';
 
 const S_COLORS = ['#1F77B4', '#D62728'];
 /** Harris map: the design torque times these factors (k/10, k = 1…20: the design torque exactly at 1). */
 const HARRIS_FACTORS = Array.from({ length: 20 }, (_, k) => (k + 1) / 10);
 const DESIGN_INDEX = 9;
 
-const el = (tag, attrs = {}, html) => {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) if (v != null && v !== false) e.setAttribute(k, v === true ? '' : v);
-  if (html != null) e.innerHTML = html;
-  return e;
-};
-const fin = (v) => typeof v === 'number' && Number.isFinite(v);
-const sentence = (t) => (/[.!?]$/.test(t) ? t : `${t}.`);
 const stagesOf = (r) => (Array.isArray(r?.stages) ? r.stages : []);
 
 // Cards: [key, label html, SI → shown factor, unit label, decimals, CSV unit, title]
@@ -57,26 +51,12 @@ function rangeOf(text, scale) {
   return Array.from({ length: n }, (_, i) => (m[0] + i * m[2]) * scale);
 }
 
-export class ContactView {
-  /**
-   * @param {object} o
-   * @param {HTMLElement} o.root  the tab panel
-   * @param {import('../worker-client.js').CalcWorker} o.calc
-   * @param {() => {params: object, errors: object[]}} o.readInput
-   * @param {(err: object) => ({where: string, message: string} | null)} o.showCoreError
-   * @param {(spec: object) => any} o.draw
-   * @param {string} o.version
-   * @param {(err: Error) => void} o.onChartError
-   * @param {(params: object) => string} [o.describeInputs]
-   */
-  constructor({ root, calc, readInput, showCoreError, draw, version, onChartError, describeInputs = () => '' }) {
-    this.root = root;
-    this.calc = calc;
-    this.readInput = readInput;
-    this.showCoreError = showCoreError;
-    this.version = version;
-    this.onChartError = onChartError;
-    this.$ = (s) => root.querySelector(s);
+export class ContactView extends TabView {
+  /** @param {import('./view.js').TabViewOptions} o */
+  constructor(o) {
+    super(o);
+    const { draw } = o;
+    const { root, describeInputs } = this;
     this.body = this.$('.ltca-body');
     this.errorBox = this.$('#ltca-error');
     this.status = this.$('#ltca-status');
@@ -85,7 +65,7 @@ export class ContactView {
     this.slot = new ResultSlot({
       root,
       banner: this.$('#ltca-stale'),
-      inputKey: () => this.#currentKey(),
+      inputKey: () => this.inputKey(),
       describeInputs,
       staleText: (forWhat) => `Stale — the inputs changed since this analysis. The results below are for the earlier inputs${forWhat ? ` (${forWhat})` : ''}; compute again to update them.`,
       refuse: {
@@ -118,7 +98,6 @@ export class ContactView {
       this.reliefStage = Number(/** @type {HTMLSelectElement} */ (e.target).value) || 0;
       this.#redraw([this.plotRelief]);
     });
-    const legendAfter = (c) => (c.nextElementSibling?.classList.contains('legend') ? c.nextElementSibling : null);
     this.plotSte = new ChartView(this.$('#plot-ltca-ste'), draw, {
       legend: legendAfter(this.$('#plot-ltca-ste')),
       ariaLabel: 'Loaded static transmission error minus its mean, in µm, over the analysed mesh periods, both stages',
@@ -159,11 +138,6 @@ export class ContactView {
     this.reliefSlot.refresh();
   }
 
-  #currentKey() {
-    const { params, errors } = this.readInput();
-    return errors.length ? null : JSON.stringify(params);
-  }
-
   #grid() {
     const amounts = rangeOf(/** @type {HTMLInputElement} */ (this.$('#ltca-relief-amounts')).value, 1e-6);
     const lengths = rangeOf(/** @type {HTMLInputElement} */ (this.$('#ltca-relief-lengths')).value, 1e-3);
@@ -171,18 +145,9 @@ export class ContactView {
   }
 
   #reliefKey() {
-    const k = this.#currentKey();
+    const k = this.inputKey();
     const g = this.#grid();
     return k && g ? `${k}|${JSON.stringify(g)}` : null;
-  }
-
-  /** The analysis on screen (null before the first). */
-  get result() {
-    return this.slot.result;
-  }
-
-  exportBlocker() {
-    return this.slot.exportBlocker();
   }
 
   provenance(kind) {

@@ -5,14 +5,7 @@
 
 import { UNITS, fromSI, formatFixed } from '../units.js';
 import { QuantityTable } from '../quantity-table.js';
-
-const el = (tag, attrs = {}, html) => {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) if (v != null && v !== false) e.setAttribute(k, v === true ? '' : v);
-  if (html != null) e.innerHTML = html;
-  return e;
-};
-const fin = (v) => typeof v === 'number' && Number.isFinite(v);
+import { el, fin } from './view.js';
 
 /**
  * `obj[a][b]…` for a dotted key. The core reports window statistics under `response` (null when

@@ -11,18 +11,12 @@ import { formatFixed, formatSig } from '../units.js';
 import { csvText, jsonText, download, fileName, attachChartExport, exportMessage, everyNth } from '../export.js';
 import { ResultSlot } from '../result-slot.js';
 import { DynamicsResults, GEAR_ROLE, pick } from './dynamics-results.js';
+import { sentence } from '../page.js';
+import { TabView, el, fin, legendAfter } from './view.js';
 
 const CHUNK_STEPS = 2000;
 
-const el = (tag, attrs = {}, html) => {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) if (v != null && v !== false) e.setAttribute(k, v === true ? '' : v);
-  if (html != null) e.innerHTML = html;
-  return e;
-};
 const arr = (a) => (a ? Array.from(a) : []);
-const sentence = (t) => (/[.!?]$/.test(t) ? t : `${t}.`);
-const fin = (v) => typeof v === 'number' && Number.isFinite(v);
 
 
 
@@ -55,26 +49,12 @@ const DB_RANGE = 100;
 
 
 
-export class DynamicsView {
-  /**
-   * @param {object} o
-   * @param {HTMLElement} o.root  the tab panel
-   * @param {import('../worker-client.js').CalcWorker} o.calc
-   * @param {() => {params: object, errors: object[]}} o.readInput  the form's current parameter set
-   * @param {(err: object) => ({where: string, message: string} | null)} o.showCoreError  put a core error next to its field
-   * @param {(spec: object) => any} o.draw  (spec) => new wasm.ChartHandle(spec)
-   * @param {string} o.version
-   * @param {(err: Error) => void} o.onChartError
-   * @param {(params: object) => string} [o.describeInputs]  the shown run's inputs that differ from the form
-   */
-  constructor({ root, calc, readInput, showCoreError, draw, version, onChartError, describeInputs = () => '' }) {
-    this.root = root;
-    this.describeInputs = describeInputs;
-    this.calc = calc;
-    this.readInput = readInput;
-    this.showCoreError = showCoreError;
-    this.version = version;
-    this.$ = (s) => root.querySelector(s);
+export class DynamicsView extends TabView {
+  /** @param {import('./view.js').TabViewOptions} o */
+  constructor(o) {
+    super(o);
+    const { draw } = o;
+    const { root, describeInputs, onChartError } = this;
     this.running = null; // {id, key}
     this.runBtn = this.$('#dyn-run');
     this.cancelBtn = this.$('#dyn-cancel');
@@ -85,7 +65,7 @@ export class DynamicsView {
     this.slot = new ResultSlot({
       root,
       banner: this.$('#dyn-stale'),
-      inputKey: () => this.#currentKey(),
+      inputKey: () => this.inputKey(),
       describeInputs,
       staleText: (forWhat) => `Stale — the inputs changed since this run. The results below are for the earlier inputs${forWhat ? ` (${forWhat})` : ''}; run again to update them.`,
       refuse: {
@@ -98,7 +78,6 @@ export class DynamicsView {
     this.cancelBtn.addEventListener('click', () => this.cancel());
     this.tables = new DynamicsResults(this.$); // cards and tables (www/views/dynamics-results.js)
 
-    const legendAfter = (c) => (c.nextElementSibling?.classList.contains('legend') ? c.nextElementSibling : null);
     this.periods = 4;
     this.forceComp = 'x';
     this.teQty = 'dte';
@@ -240,23 +219,8 @@ export class DynamicsView {
     this.#updateStale();
   }
 
-  #currentKey() {
-    const { params, errors } = this.readInput();
-    return errors.length ? null : JSON.stringify(params);
-  }
-
   #updateStale() {
     this.slot.refresh();
-  }
-
-  /** The results on screen (null before the first run). */
-  get result() {
-    return this.slot.result;
-  }
-
-  /** Null when the shown results can be exported, else why not. */
-  exportBlocker() {
-    return this.slot.exportBlocker();
   }
 
   provenance(kind) {
