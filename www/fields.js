@@ -309,72 +309,38 @@ export function withAutoKeys(params) {
   return params;
 }
 
+// The kinds of flank field that are no plain amount: a relief's shape, a value per tooth.
+const SHAPE = { kind: 'select', unit: 'one', default: 'linear', choices: [['linear', 'linear'], ['parabolic', 'parabolic']] };
+const LIST = { unit: 'um', kind: 'list' };
+/**
+ * @typedef {{key: string, name: string, symbol: string, unit: string, title: string, kind?: string, default?: string, choices?: string[][]}} FlankField
+ * @typedef {[string, string, string, string | {unit: string, kind: string, default?: string, choices?: string[][]}, string]} FlankRow
+ */
+
 /**
  * Flank modifications and errors of one gear (`stages[s].<pinion|wheel>.flank`, `FlankModification`
  * in src/flank.rs): amounts along the flank normal in µm, lengths in mm, all 0 by default (the
  * perfect involute). The core omits a flank that is all default, and so does the form (read()).
  * Ranges are the core's (typed errors naming the field).
+ * @type {FlankField[]}
  */
-const FLANK_FIELDS = [
-  {
-    key: 'tip_relief_m', name: 'Tip relief', symbol: 'C<sub>a</sub>', unit: 'um',
-    title: 'C_a — tip relief: material removed at the tip end of the active profile, along the flank normal (≥ 0, at most half the tip thickness) [µm]',
-  },
-  {
-    key: 'tip_relief_length_m', name: 'Tip relief length', symbol: 'L<sub>a</sub>', unit: 'mm',
-    title: 'L_a — length of the tip relief along the transverse path of contact, from the tip end (> 0 with a relief, ≤ g_α) [mm]',
-  },
-  {
-    key: 'tip_relief_shape', name: 'Tip relief shape', symbol: '', kind: 'select', unit: 'one', default: 'linear',
-    choices: [['linear', 'linear'], ['parabolic', 'parabolic']],
-    title: 'Shape of the tip relief along the path of contact: linear C_a (1 − s/L_a), or parabolic C_a (1 − s/L_a)², tangent to the involute where it starts',
-  },
-  {
-    key: 'root_relief_m', name: 'Root relief', symbol: 'C<sub>f</sub>', unit: 'um',
-    title: 'C_f — root relief: material removed at the start of the active profile (root end), along the flank normal (≥ 0) [µm]',
-  },
-  {
-    key: 'root_relief_length_m', name: 'Root relief length', symbol: 'L<sub>f</sub>', unit: 'mm',
-    title: 'L_f — length of the root relief along the path of contact, from the start of active profile (> 0 with a relief, ≤ g_α) [mm]',
-  },
-  {
-    key: 'root_relief_shape', name: 'Root relief shape', symbol: '', kind: 'select', unit: 'one', default: 'linear',
-    choices: [['linear', 'linear'], ['parabolic', 'parabolic']],
-    title: 'Shape of the root relief: linear or parabolic, as the tip relief',
-  },
-  {
-    key: 'profile_crowning_m', name: 'Profile crowning', symbol: 'C<sub>α</sub>', unit: 'um',
-    title: 'C_α — profile crowning C_α (2ξ − 1)², ξ = position along the path of contact / g_α: C_α at both ends of the active profile (≥ 0) [µm]',
-  },
-  {
-    key: 'profile_slope_m', name: 'Profile slope', symbol: 'f<sub>Hα</sub>', unit: 'um',
-    title: 'f_Hα — profile slope deviation f_Hα (ξ − ½): positive removes material toward the tip (signed) [µm]',
-  },
-  {
-    key: 'lead_crowning_m', name: 'Lead crowning', symbol: 'C<sub>β</sub>', unit: 'um',
-    title: 'C_β — lead crowning C_β (2η − 1)², η = y/b across the face: C_β at both face ends (≥ 0) [µm]',
-  },
-  {
-    key: 'lead_slope_m', name: 'Lead slope', symbol: 'f<sub>Hβ</sub>', unit: 'um',
-    title: 'f_Hβ — helix slope deviation f_Hβ (η − ½): positive removes material toward y = b (signed) [µm]',
-  },
-  {
-    key: 'end_relief_m', name: 'End relief', symbol: 'C<sub>e</sub>', unit: 'um',
-    title: 'C_e — end relief at each face end, linear over its length (≥ 0) [µm]',
-  },
-  {
-    key: 'end_relief_length_m', name: 'End relief length', symbol: 'L<sub>e</sub>', unit: 'mm',
-    title: 'L_e — length of the end relief from each face end (> 0 with a relief, ≤ b/2) [mm]',
-  },
-  {
-    key: 'runout_m', name: 'Runout', symbol: 'e<sub>r</sub>', unit: 'um',
-    title: 'e_r — eccentricity of the gear on its axis: a separation once per revolution (≥ 0, ≤ half a normal base pitch) [µm]',
-  },
-  {
-    key: 'pitch_deviations_m', name: 'Pitch deviations', symbol: 'F<sub>p,k</sub>', unit: 'um', kind: 'list',
-    title: 'F_p,k — cumulative pitch deviation of every tooth k = 1 … z along the flank normal (positive = flank set back): empty = none, or exactly z values separated by commas, spaces or semicolons [µm]',
-  },
-];
+const FLANK_FIELDS = /** @type {FlankRow[]} */ ([
+  // [key, name, symbol, unit ('um', 'mm') or kind (SHAPE: a select, LIST: one value per tooth), title]
+  ['tip_relief_m', 'Tip relief', 'C<sub>a</sub>', 'um', 'C_a — tip relief: material removed at the tip end of the active profile, along the flank normal (≥ 0, at most half the tip thickness) [µm]'],
+  ['tip_relief_length_m', 'Tip relief length', 'L<sub>a</sub>', 'mm', 'L_a — length of the tip relief along the transverse path of contact, from the tip end (> 0 with a relief, ≤ g_α) [mm]'],
+  ['tip_relief_shape', 'Tip relief shape', '', SHAPE, 'Shape of the tip relief along the path of contact: linear C_a (1 − s/L_a), or parabolic C_a (1 − s/L_a)², tangent to the involute where it starts'],
+  ['root_relief_m', 'Root relief', 'C<sub>f</sub>', 'um', 'C_f — root relief: material removed at the start of the active profile (root end), along the flank normal (≥ 0) [µm]'],
+  ['root_relief_length_m', 'Root relief length', 'L<sub>f</sub>', 'mm', 'L_f — length of the root relief along the path of contact, from the start of active profile (> 0 with a relief, ≤ g_α) [mm]'],
+  ['root_relief_shape', 'Root relief shape', '', SHAPE, 'Shape of the root relief: linear or parabolic, as the tip relief'],
+  ['profile_crowning_m', 'Profile crowning', 'C<sub>α</sub>', 'um', 'C_α — profile crowning C_α (2ξ − 1)², ξ = position along the path of contact / g_α: C_α at both ends of the active profile (≥ 0) [µm]'],
+  ['profile_slope_m', 'Profile slope', 'f<sub>Hα</sub>', 'um', 'f_Hα — profile slope deviation f_Hα (ξ − ½): positive removes material toward the tip (signed) [µm]'],
+  ['lead_crowning_m', 'Lead crowning', 'C<sub>β</sub>', 'um', 'C_β — lead crowning C_β (2η − 1)², η = y/b across the face: C_β at both face ends (≥ 0) [µm]'],
+  ['lead_slope_m', 'Lead slope', 'f<sub>Hβ</sub>', 'um', 'f_Hβ — helix slope deviation f_Hβ (η − ½): positive removes material toward y = b (signed) [µm]'],
+  ['end_relief_m', 'End relief', 'C<sub>e</sub>', 'um', 'C_e — end relief at each face end, linear over its length (≥ 0) [µm]'],
+  ['end_relief_length_m', 'End relief length', 'L<sub>e</sub>', 'mm', 'L_e — length of the end relief from each face end (> 0 with a relief, ≤ b/2) [mm]'],
+  ['runout_m', 'Runout', 'e<sub>r</sub>', 'um', 'e_r — eccentricity of the gear on its axis: a separation once per revolution (≥ 0, ≤ half a normal base pitch) [µm]'],
+  ['pitch_deviations_m', 'Pitch deviations', 'F<sub>p,k</sub>', LIST, 'F_p,k — cumulative pitch deviation of every tooth k = 1 … z along the flank normal (positive = flank set back): empty = none, or exactly z values separated by commas, spaces or semicolons [µm]'],
+]).map(([key, name, symbol, unit, title]) => ({ key, name, symbol, ...(typeof unit === 'string' ? { unit } : unit), title }));
 
 /** Defaults of a flank: every amount 0, shapes linear, no pitch deviations. */
 export const FLANK_DEFAULT = Object.freeze(Object.fromEntries(FLANK_FIELDS.map((f) => [f.key, f.kind === 'select' ? f.default : f.kind === 'list' ? [] : 0])));
