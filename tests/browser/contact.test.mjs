@@ -188,9 +188,35 @@ test('Contact tab with a tip relief: the CLI numbers with --config; a bad flank 
   await page.click('#ltca-run');
   await page.waitForFunction(() => document.querySelector('#tab-contact').dataset.stale === 'false' && document.querySelector('#tab-contact').dataset.state === 'done', null, { timeout: 60_000 });
   const hunt = await chartFrame(page, '#plot-ltca-ste');
-  assert.deepEqual(hunt.series.map((s) => s.points), [595 * 32 + 1, 257]);
   assert.deepEqual(hunt.x_range, [0, 595]);
-  assert.match(await page.$eval('#ltca-ste-note', (e) => e.textContent), /stage 1: 595 mesh periods \(hunting period\)/);
+  assert.equal(hunt.x_label, 'mesh position φ [mesh periods of each stage]');
+  assert.equal(hunt.series[0].points, 595 * 32 + 1);
+  const note = await page.$eval('#ltca-ste-note', (e) => e.textContent);
+  assert.match(note, /stage 1: 595 mesh periods \(hunting period\)/);
+  // Stage 2 has no errors: its one-mesh-period STE is periodic, so it is drawn repeated over the
+  // whole hunting range (not squeezed into 0…1), every copy with the period's exact extremes.
+  assert.match(note, /stage 2: its one mesh period repeated/);
+  assert.match(hunt.series[1].name, /one mesh period, repeated/);
+  assert.deepEqual(hunt.series.map((s) => s.paint_order), [1, 0], 'the repeated band painted under the hunting-period curve');
+  const rep = await page.$eval('#plot-ltca-ste', (c) => {
+    const v = c.chartView;
+    const st = v.data.stages[1];
+    const sp = v.spec(v.data, 800, 400).series[1];
+    return { x: sp.x, y: sp.y, p2p_um: st.ste_p2p_m * 1e6, periods: st.mesh_periods, one: st.curves.ste_m.map((e) => (e - st.ste_mean_m) * 1e6) };
+  });
+  assert.equal(rep.periods, 1);
+  assert.equal(hunt.series[1].points, rep.x.length);
+  assert.ok(rep.x.length > 595 * 8 && rep.x.length <= 20000 + 595, String(rep.x.length));
+  assert.equal(rep.x[0], 0);
+  assert.equal(rep.x.at(-1), 595);
+  assert.ok(rep.x.every((x, i) => i === 0 || x > rep.x[i - 1]), 'x increasing');
+  const [lo, hi] = [Math.min(...rep.one), Math.max(...rep.one)];
+  assert.ok(rel(hi - lo, rep.p2p_um) < 1e-9, `one period p2p ${hi - lo} vs ${rep.p2p_um} µm`);
+  for (const k of [0, 1, 297, 594]) {
+    const ys = rep.y.filter((_, i) => rep.x[i] >= k && rep.x[i] < k + 1);
+    assert.equal(Math.min(...ys), lo, `mesh period ${k}: min`);
+    assert.equal(Math.max(...ys), hi, `mesh period ${k}: max`);
+  }
   await page.$eval('#fig-ltca-ste', (e) => e.scrollIntoView());
   await page.screenshot({ path: join(RESULTS, 'contact-runout.png') });
 

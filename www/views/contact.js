@@ -13,7 +13,7 @@
 // stale (www/result-slot.js); a stale result is never exported. A position where no contact point
 // can carry the load (everything relieved away) is the core's typed NoContact error, shown as such.
 
-import { ChartView, drawCharts } from '../results.js';
+import { ChartView, decimate, drawCharts } from '../results.js';
 import { formatFixed } from '../units.js';
 import { csvText, download, fileName, attachChartExport, exportMessage } from '../export.js';
 import { ResultSlot } from '../result-slot.js';
@@ -26,6 +26,9 @@ const HARRIS_FACTORS = Array.from({ length: 20 }, (_, k) => (k + 1) / 10);
 const DESIGN_INDEX = 9;
 
 const stagesOf = (r) => (Array.isArray(r?.stages) ? r.stages : []);
+/** The STE chart's x range [mesh periods]: the longest period of the stages (a hunting period, else 1). */
+const steRange = (stages) => Math.max(1, ...stages.map((st) => (st?.curves && fin(st.mesh_periods) ? st.mesh_periods : 1)));
+const periodsText = (n) => (n === 1 ? 'one mesh period' : `${n} mesh periods`);
 
 // Cards: [key, label html, SI → shown factor, unit label, decimals, CSV unit, title]
 const CARD_ROWS = [
@@ -40,6 +43,43 @@ const CARD_ROWS = [
   ['face_load_factor', 'K<sub>Hβ</sub>', 1, '-', 4, '-', 'Face load factor: max / mean of the cycle-mean load per unit face width (ISO 6336-1 definition)'],
   ['min_contact_fraction', 'min contact share', 100, '%', 1, '-', 'Smallest share of the contact points in contact at any position (100 % = full contact)'],
 ];
+/**
+ * A stage's STE curve repeated over a longer shown range: at most about this many points (the
+ * hunting-period curve's own density, 32 positions per mesh period over 595 periods).
+ */
+const REPEAT_MAX_POINTS = 20000;
+
+/**
+ * The closed curve (x, y) of one period [0, period] (x[0] = 0, the last point the first one again)
+ * repeated over [0, range]: the STE is periodic in its stage's period (one mesh period, or the
+ * hunting period with pitch deviations or runout), so the copies are the stage's STE over the shown
+ * range. When the copies would hold more than REPEAT_MAX_POINTS, each period keeps the min and max
+ * of its buckets (www/results.js decimate), so every copy still shows the period's exact extremes.
+ */
+export function repeatPeriodic(x, y, period, range) {
+  if (!(range > period) || x.length < 2) return { x, y };
+  const copies = Math.ceil(range / period - 1e-9);
+  const one = (x.length - 1) * copies > REPEAT_MAX_POINTS ? decimate(x.slice(0, -1), y.slice(0, -1), Math.max(8, Math.floor(REPEAT_MAX_POINTS / copies))) : { x: x.slice(0, -1), y: y.slice(0, -1) };
+  const ox = [];
+  const oy = [];
+  for (let k = 0; k < copies; k++) {
+    for (let i = 0; i < one.x.length; i++) {
+      const xi = one.x[i] + k * period;
+      if (xi >= range) break;
+      ox.push(xi);
+      oy.push(one.y[i]);
+    }
+  }
+  // The end of the range: the curve at phase (range mod period), on the full-resolution curve.
+  const phase = range - (copies - 1) * period;
+  let j = 1;
+  while (j < x.length - 1 && x[j] < phase) j++;
+  const t = x[j] > x[j - 1] ? (phase - x[j - 1]) / (x[j] - x[j - 1]) : 0;
+  ox.push(range);
+  oy.push(y[j - 1] + Math.min(1, Math.max(0, t)) * (y[j] - y[j - 1]));
+  return { x: ox, y: oy };
+}
+
 const valueAt = (st, key) => key.split('.').reduce((o, k) => (o == null ? undefined : o[k]), st);
 
 /** `a:b:step` text in display units → SI values (null when malformed or > 400 values). */
@@ -307,23 +347,31 @@ export class ContactView extends TabView {
       card.querySelector('.ltca-load').textContent = st ? `T₁ ${formatFixed(st.pinion_torque_nm, 1)} N·m · F_n ${formatFixed(st.normal_load_n, 0)} N` : '';
     });
     const hunting = stages.map((st, s) => (st?.mesh_periods > 1 ? `stage ${s + 1}: ${st.mesh_periods} mesh periods (hunting period)` : null)).filter(Boolean);
-    this.$('#ltca-ste-note').textContent = hunting.length ? `pitch deviations / runout set — ${hunting.join(', ')}` : 'one mesh period per stage · mean in the cards';
+    const range = steRange(stages);
+    const repeated = stages.map((st, s) => (st && st.mesh_periods < range ? `stage ${s + 1}: its ${periodsText(st.mesh_periods)} repeated` : null)).filter(Boolean);
+    this.$('#ltca-ste-note').textContent = hunting.length ? `pitch deviations / runout set — ${[...hunting, ...repeated].join(', ')}` : 'one mesh period per stage · mean in the cards';
     this.body.hidden = false;
     for (const v of this.charts) v.set(report);
     this.#redraw(this.charts);
   }
 
   #steSpec(r, width, height) {
-    const series = stagesOf(r).map((st, s) => {
+    const stages = stagesOf(r);
+    const range = steRange(stages);
+    const series = stages.map((st, s) => {
       const c = st.curves;
       if (!c) return { name: `Stage ${s + 1}`, x: [], y: [] };
       const mean = st.ste_mean_m;
-      // Close the cycle: the first position again one period (or hunting period) later.
-      const x = [...c.phase, st.mesh_periods];
-      const y = [...c.ste_m, c.ste_m[0]].map((v) => (v - mean) * 1e6);
-      return { name: `Stage ${s + 1} · p2p ${formatFixed(st.ste_p2p_m * 1e6, 4)} µm`, x, y, color: S_COLORS[s], readout: { unit: 'µm' } };
+      // Close the cycle: the first position again one period (or hunting period) later; a stage
+      // with a shorter period than the shown range (no errors: one mesh period) repeats over it.
+      const { x, y } = repeatPeriodic([...c.phase, st.mesh_periods], [...c.ste_m, c.ste_m[0]].map((v) => (v - mean) * 1e6), st.mesh_periods, range);
+      const repeated = st.mesh_periods < range;
+      const name = `Stage ${s + 1} · p2p ${formatFixed(st.ste_p2p_m * 1e6, 4)} µm${repeated ? ` · ${periodsText(st.mesh_periods)}, repeated` : ''}`;
+      // A repeated curve is a dense band at this scale: painted under the others.
+      return { name, x, y, color: S_COLORS[s], readout: { unit: 'µm' }, ...(repeated ? { z: -1 } : {}) };
     });
-    return { x_label: 'mesh position φ [mesh periods]', y_label: 'STE − mean [µm]', series, width, height };
+    // Each stage in its own mesh periods (the two stages' mesh periods differ in time).
+    return { x_label: 'mesh position φ [mesh periods of each stage]', y_label: 'STE − mean [µm]', series, width, height };
   }
 
   #harrisSpec(r, width, height) {
