@@ -9,7 +9,8 @@
 //           tvms-time (k(t) over 4 stage-1 mesh periods) | compliance (1/k(φ) by component, stage 1)
 //   preset  a preset name of the core (default: the core's first preset, the EV reducer)
 //   state   a share-link fragment ("s=1.…" or "#s=1.…", from the page's “Copy link”): its parameter
-//           set, laid over the preset as the page reads it (the core validates it)
+//           set, flank modifications and errors included, laid over the preset as the page reads it
+//           (www/share.js overlayOnPreset; the core validates it)
 // Property `params` (a ReducerParams object) sets the parameters directly. The element loads the
 // wasm module next to it (../pkg/geardyn.js, relative to this file, so it works from any sub-path),
 // computes the mesh stiffness on the main thread (geometry + TVMS of the preset: a few ms) and draws
@@ -17,7 +18,8 @@
 // Events: `geardyn-chart:drawn` (detail: the chart frame), `geardyn-chart:error` (detail: message).
 
 import { ContactLinePlot, TvmsPlot, TvmsTimePlot, CompliancePlot } from './results.js';
-import { decodeHash, overlay, isPlainObject } from './share.js';
+import { decodeHash, overlayOnPreset, isPlainObject } from './share.js';
+import { pruneFlanks } from './fields.js';
 
 const PLOTS = {
   tvms: { View: TvmsPlot, title: 'Mesh stiffness k(φ)', note: 'each stage over its own mesh period' },
@@ -188,7 +190,9 @@ export class GeardynChart extends HTMLElement {
     if (!state) return base;
     const raw = await decodeHash(state.startsWith('#') ? state : `#${state}`);
     if (!isPlainObject(raw.p)) throw new Error('the state link holds no parameters');
-    return overlay(base, raw.p).params;
+    // As the page reads a link: its flanks (and every other key) over the preset's, the default
+    // flanks then dropped as the form sends them; the core checks the flanks with the rest.
+    return pruneFlanks(overlayOnPreset(base, raw.p).params);
   }
 }
 

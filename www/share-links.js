@@ -3,9 +3,8 @@
 // and validates them as typed input. A link that cannot be read says why and leaves the preset loaded.
 
 import {
-  encodeState, decodeHash, isShareHash, overlay, isPlainObject, LinkError, TABS, OPTION_CONTROLS,
+  encodeState, decodeHash, isShareHash, overlayOnPreset, isPlainObject, LinkError, TABS, OPTION_CONTROLS,
 } from './share.js';
-import { withFlankKeys } from './fields.js';
 import { $, showAppError } from './page.js';
 
 export class ShareLinks {
@@ -63,9 +62,7 @@ export class ShareLinks {
     this.presetSel.value = pr;
     const base = this.loadPreset(pr);
     if (isPlainObject(raw.p)) {
-      // The preset omits default flanks: lay the link over every flank key, so its flanks are read
-      // (an older link has none and keeps the defaults).
-      const { params, problems } = overlay(withFlankKeys(base), raw.p);
+      const { params, problems } = overlayOnPreset(base, raw.p);
       if (problems.length) notes.push(`Some parts of the link had the wrong shape and were taken from the preset: ${problems.slice(0, 5).join(', ')}${problems.length > 5 ? ', …' : ''}.`);
       this.form.setParams(params);
     } else {

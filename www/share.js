@@ -13,6 +13,8 @@
 //   tab and option whitelists) and the parameter values by the core (errors at their fields as for
 //   typed input). Nothing from a link is inserted as HTML.
 
+import { withAutoKeys, withFlankKeys } from './fields.js';
+
 export const SHARE_VERSION = 1;
 export const MAX_FRAGMENT = 16 * 1024;
 const MAX_JSON = 256 * 1024;
@@ -164,4 +166,14 @@ export function overlay(base, link) {
     return l;
   };
   return { params: walk(base, link, ''), problems };
+}
+
+/**
+ * A link's parameter set `p` laid over `preset` as the page reads it: the preset with every flank
+ * and "auto" key present first (the core omits default flanks and automatic values, and overlay()
+ * keeps only the keys of its base), so the link's flanks and values are read; an older link without
+ * them keeps the defaults. Returns overlay()'s {params, problems}; `preset` is not changed.
+ */
+export function overlayOnPreset(preset, p) {
+  return overlay(withFlankKeys(withAutoKeys(structuredClone(preset))), p);
 }

@@ -7,6 +7,7 @@ import assert from 'node:assert/strict';
 import { deflateRawSync, inflateRawSync } from 'node:zlib';
 import { join } from 'node:path';
 import { launch, openPage, waitForResults, RESULTS } from './helpers.mjs';
+import { FLANK_DEFAULT } from '../../www/fields.js';
 
 let env;
 before(async () => { env = await launch(); });
@@ -183,6 +184,42 @@ test('hostile share links: clear message, page stays usable, no script runs, not
     assert.deepEqual(problems, [], `${name}: no uncaught errors`);
     await context.close();
   }
+});
+
+test('a share link’s flanks reach <geardyn-chart state=…> and the embed iframe; the core checks them', async () => {
+  const flank = { tip_relief_m: 2e-5, tip_relief_length_m: 3e-3, tip_relief_shape: 'parabolic', runout_m: 4e-6, pitch_deviations_m: Array.from({ length: 17 }, (_, k) => ((k % 5) - 2) * 1e-6) };
+  const good = link({ p: { stages: [{ pinion: { flank }, backlash_m: 3e-5 }, {}] }, t: 'tvms', pr: 'ev-reducer' });
+  const bad = link({ p: { stages: [{ pinion: { flank: { ...flank, tip_relief_length_m: 0.5 } } }, {}] } });
+  const want = { ...FLANK_DEFAULT, ...flank };
+  const context = await env.browser.newContext({ viewport: { width: 900, height: 900 } });
+  const page = await context.newPage();
+  const problems = [];
+  page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console.error: ${m.text()}`); });
+  const host = `${env.server.url}chart-flank-test.html`; // same origin, sub-path /geardyn/
+  await page.route(host, (route) => route.fulfill({
+    contentType: 'text/html',
+    body: `<!doctype html><html><head><script type="module" src="./www/geardyn-chart.js"></script></head><body>
+      <geardyn-chart id="good" plot="tvms" state="${good.slice(1)}"></geardyn-chart>
+      <geardyn-chart id="bad" plot="contact" state="${bad}"></geardyn-chart></body></html>`,
+  }));
+  await page.goto(host);
+  await page.waitForFunction(() => ['good', 'bad'].every((id) => ['drawn', 'error'].includes(document.getElementById(id).dataset.state)), null, { timeout: 30_000 });
+  const shown = await page.$eval('#good', (e) => ({ state: e.dataset.state, stages: e.params.stages.map((st) => ({ pinion: st.pinion.flank ?? null, wheel: st.wheel.flank ?? null, backlash: st.backlash_m ?? null })) }));
+  assert.equal(shown.state, 'drawn');
+  // The link's flank and backlash, as the page's form sends them (default flanks dropped).
+  assert.deepEqual(shown.stages, [{ pinion: want, wheel: null, backlash: 3e-5 }, { pinion: null, wheel: null, backlash: null }]);
+  // A flank the core rejects is its typed error in the element (before: dropped, the chart drawn).
+  assert.equal(await page.$eval('#bad', (e) => e.dataset.state), 'error');
+  assert.match(await page.textContent('#bad .error'), /stages\[0\]\.pinion\.flank\.tip_relief_length_m: .*out of range/);
+  assert.deepEqual(problems.filter((p) => !/geardyn-chart/.test(p)), []);
+
+  // Embed mode with the same link: the element in the figure gets the form's parameters, flanks included.
+  const emb = await context.newPage();
+  await emb.goto(`${env.server.url}?embed=1&plot=tvms${good}`);
+  await emb.waitForFunction(() => document.querySelector('#fig-tvms geardyn-chart')?.dataset.state === 'drawn', null, { timeout: 30_000 });
+  assert.deepEqual(await emb.$eval('#fig-tvms geardyn-chart', (e) => e.params.stages[0].pinion.flank), want);
+  await context.close();
 });
 
 test('validation tab: the core checks grouped, every one with source, values, tolerance and verdict', async () => {
