@@ -1,7 +1,8 @@
 // Page timings in headless Chromium (informational, not a test): first load → interactive (the page's
 // `geardyn:interactive` mark: tables and every chart of the stiffness tab drawn, from navigation start)
-// and a default dynamics run, click → cards and plots (the `geardyn:dynamics-run` measure), each in a
-// fresh browser context; prints every run and the median. With several roots (e.g. an export of
+// and a default dynamics run, click → cards and plots (the `geardyn:dynamics-run` measure) and click →
+// the frame that shows the cards (`geardyn:dynamics-cards`; the page's share = that minus the worker's
+// time), each in a fresh browser context; prints every run and the median. With several roots (e.g. an export of
 // main and this tree) the runs alternate between them, so a busy machine slows both alike.
 //   node scripts/bench-page.mjs [runs=5] [root=.] [root2 …]
 import { resolve } from 'node:path';
@@ -22,6 +23,8 @@ const servers = await Promise.all(roots.map((root) => startServer({ root, port: 
 const load = roots.map(() => []);
 const dcl = roots.map(() => []);
 const click = roots.map(() => []);
+const cards = roots.map(() => []);
+const pageShare = roots.map(() => []);
 for (let i = 0; i < runs; i++) {
   for (const [k, server] of servers.entries()) {
     const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
@@ -34,7 +37,14 @@ for (let i = 0; i < runs; i++) {
     await page.click('#tabbtn-dynamics');
     await page.click('#dyn-run');
     await page.waitForFunction(() => performance.getEntriesByName('geardyn:dynamics-run', 'measure').length > 0, null, { timeout: 60_000 });
-    click[k].push(await page.evaluate(() => performance.getEntriesByName('geardyn:dynamics-run', 'measure')[0].duration));
+    const m = await page.evaluate(() => {
+      const run = performance.getEntriesByName('geardyn:dynamics-run', 'measure')[0];
+      const c = performance.getEntriesByName('geardyn:dynamics-cards', 'measure')[0];
+      return { run: run.duration, cards: c?.duration ?? null, worker: run.detail?.worker_ms ?? null };
+    });
+    click[k].push(m.run);
+    if (m.cards !== null) cards[k].push(m.cards);
+    if (m.cards !== null && m.worker !== null) pageShare[k].push(m.cards - m.worker);
     await context.close();
   }
 }
@@ -44,6 +54,10 @@ roots.forEach((root, k) => {
   console.log(`  first load → interactive (${runs} fresh contexts): ${fmt(load[k])}`);
   console.log(`  DOMContentLoaded (module graph loaded and run): ${fmt(dcl[k])}`);
   console.log(`  dynamics click → cards and plots (${runs} runs): ${fmt(click[k])}`);
+  if (cards[k].length) {
+    console.log(`  dynamics click → frame with the cards: ${fmt(cards[k])}`);
+    console.log(`  of that, the page (cards frame − worker time): ${fmt(pageShare[k])}`);
+  }
 });
 await browser.close();
 await Promise.all(servers.map((s) => s.close()));

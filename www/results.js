@@ -225,6 +225,8 @@ export class ChartView {
       if (this.data && Math.abs(w - this.lastWidth) >= 8) {
         clearTimeout(this.resizeTimer);
         this.resizeTimer = setTimeout(() => {
+          // Drawn at this width meanwhile (a view that draws after the next frame): nothing to do.
+          if (this.current && Math.abs(this.#width() - this.lastWidth) < 8) return;
           try {
             this.draw();
           } catch (e) {

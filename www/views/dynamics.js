@@ -12,7 +12,7 @@ import { csvText, jsonText, download, fileName, attachChartExport, exportMessage
 import { ResultSlot } from '../result-slot.js';
 import { DynamicsResults, GEAR_ROLE, pick } from './dynamics-results.js';
 import { sentence } from '../page.js';
-import { TabView, el, fin, legendAfter } from './view.js';
+import { TabView, afterPaint, el, fin, inView, legendAfter } from './view.js';
 
 const CHUNK_STEPS = 2000;
 
@@ -340,23 +340,42 @@ export class DynamicsView extends TabView {
       return;
     }
     this.slot.result = { report, key, params, computed_at: new Date().toISOString(), timing: t, elapsed_ms: msg.elapsed_ms };
+    const failed = (e) => {
+      this.errorBox.hidden = false;
+      this.errorBox.textContent = `Could not show the dynamics results: ${e.message}`;
+    };
     const t0 = performance.now();
     try {
       this.#show(report);
     } catch (e) {
-      this.errorBox.hidden = false;
-      this.errorBox.textContent = `Could not show the dynamics results: ${e.message}`;
+      failed(e);
     }
     const t1 = performance.now();
-    this.root.dataset.outcome = outcome.kind;
-    this.#setProgress(outcome.kind === 'Completed' ? 1 : 0, `${outcomeText(outcome)} · ${timing}`, outcome.kind === 'Completed' ? 'done' : 'failed');
-    this.$('#dyn-run-info').textContent = this.#runInfo(report, t, msg.elapsed_ms, t1 - t0);
     this.#updateStale();
-    performance.measure('geardyn:dynamics-run', {
-      start: clickAt, end: t1, detail: { worker_ms: msg.elapsed_ms, ...t, draw_ms: t1 - t0 },
+    // The charts out of view (all of them below the cards and tables, on a first run) are drawn
+    // after the frame that shows the cards, as the stiffness tab does: the cards do not wait for
+    // them. Run stays disabled until then, so the next run cannot overtake this one's drawing.
+    this.runBtn.disabled = true;
+    afterPaint((framedAt) => {
+      if (framedAt !== null) performance.measure('geardyn:dynamics-cards', { start: clickAt, end: framedAt, detail: { worker_ms: msg.elapsed_ms, cards_ms: t1 - t0 } });
+      const t2 = performance.now();
+      try {
+        this.drawVisible();
+      } catch (e) {
+        failed(e);
+      }
+      const t3 = performance.now();
+      const drawMs = t1 - t0 + (t3 - t2);
+      this.runBtn.disabled = false;
+      this.root.dataset.outcome = outcome.kind;
+      this.#setProgress(outcome.kind === 'Completed' ? 1 : 0, `${outcomeText(outcome)} · ${timing}`, outcome.kind === 'Completed' ? 'done' : 'failed');
+      this.$('#dyn-run-info').textContent = this.#runInfo(report, t, msg.elapsed_ms, drawMs);
+      performance.measure('geardyn:dynamics-run', {
+        start: clickAt, end: t3, detail: { worker_ms: msg.elapsed_ms, ...t, draw_ms: drawMs, cards_ms: t1 - t0, charts_later_ms: t3 - t2 },
+      });
+      this.revision = (this.revision ?? 0) + 1;
+      this.root.dataset.revision = String(this.revision);
     });
-    this.revision = (this.revision ?? 0) + 1;
-    this.root.dataset.revision = String(this.revision);
   }
 
   #runInfo(r, t, elapsed, drawMs) {
@@ -379,16 +398,19 @@ export class DynamicsView extends TabView {
 
 
 
+  /** Cards, tables and peaks, and the charts in view (the others: drawVisible, after the next frame). */
   #show(report) {
+    const complete = report.outcome?.kind === 'Completed';
+    // Charts first, while the layout is still clean from the last frame (as the stiffness tab).
+    const now = complete && !this.root.hidden ? this.charts.filter(inView) : [];
+    for (const c of this.charts) c.set(complete ? report : null);
+    drawCharts(now);
     this.tables.show(report, this.result?.params);
     this.#showPeaks(report);
     this.#showAccelPeaks(report);
     this.body.hidden = false;
-    const complete = report.outcome?.kind === 'Completed';
     this.$('#dyn-charts').hidden = !complete;
     this.$('#dyn-accel').hidden = !complete || !Array.isArray(report.spectra?.gears) || !report.spectra.gears.some((g) => g?.accel_x || g?.accel_z);
-    for (const c of this.charts) c.set(complete ? report : null);
-    if (complete) this.drawVisible();
   }
 
   /** Draw the charts that are not current, if the tab is visible (else when it is shown). */

@@ -26,14 +26,9 @@ import { attachChartExport, csvText, jsonText, download, fileName, exportMessage
 import { curvesTable, geometryTable } from '../stiffness-export.js';
 import { $, sentence, setStatus, setInputError, showAppError } from '../page.js';
 import { ResultSlot } from '../result-slot.js';
+import { inView } from './view.js';
 
 const CURVE_POINTS = 256;
-
-/** True if any part of the chart is inside the viewport. */
-function inView(/** @type {{container: HTMLElement}} */ c) {
-  const b = c.container.getBoundingClientRect();
-  return b.bottom > 0 && b.top < window.innerHeight && b.right > 0 && b.left < window.innerWidth;
-}
 
 export class StiffnessView {
   /**

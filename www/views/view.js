@@ -10,6 +10,31 @@ export const el = (tag, attrs = {}, html) => {
   return e;
 };
 export const fin = (v) => typeof v === 'number' && Number.isFinite(v);
+/** True if any part of the chart is inside the viewport. */
+export function inView(/** @type {{container: HTMLElement}} */ c) {
+  const b = c.container.getBoundingClientRect();
+  return b.bottom > 0 && b.top < window.innerHeight && b.right > 0 && b.left < window.innerWidth;
+}
+
+/**
+ * `fn(framedAt)` once the next frame is painted: a task after the next animation frame, `framedAt`
+ * the frame's time; or, when no frame comes within `ms` (a page in the background), then, with
+ * `framedAt` null.
+ */
+export function afterPaint(/** @type {(framedAt: number | null) => void} */ fn, ms = 250) {
+  let done = false;
+  const go = (at) => {
+    if (done) return;
+    done = true;
+    fn(at);
+  };
+  requestAnimationFrame(() => {
+    const at = performance.now();
+    setTimeout(() => go(at), 0);
+  });
+  setTimeout(() => go(null), ms);
+}
+
 /** The legend element right after a chart container, if there is one. */
 export const legendAfter = (c) => (c.nextElementSibling?.classList.contains('legend') ? c.nextElementSibling : null);
 
