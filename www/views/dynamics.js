@@ -11,18 +11,12 @@ import { formatFixed, formatSig } from '../units.js';
 import { csvText, jsonText, download, fileName, attachChartExport, exportMessage, everyNth } from '../export.js';
 import { ResultSlot } from '../result-slot.js';
 import { DynamicsResults, GEAR_ROLE, pick } from './dynamics-results.js';
+import { sentence } from '../page.js';
+import { TabView, afterPaint, el, fin, inView, legendAfter } from './view.js';
 
 const CHUNK_STEPS = 2000;
 
-const el = (tag, attrs = {}, html) => {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) if (v != null && v !== false) e.setAttribute(k, v === true ? '' : v);
-  if (html != null) e.innerHTML = html;
-  return e;
-};
 const arr = (a) => (a ? Array.from(a) : []);
-const sentence = (t) => (/[.!?]$/.test(t) ? t : `${t}.`);
-const fin = (v) => typeof v === 'number' && Number.isFinite(v);
 
 
 
@@ -55,26 +49,12 @@ const DB_RANGE = 100;
 
 
 
-export class DynamicsView {
-  /**
-   * @param {object} o
-   * @param {HTMLElement} o.root  the tab panel
-   * @param {import('../worker-client.js').CalcWorker} o.calc
-   * @param {() => {params: object, errors: object[]}} o.readInput  the form's current parameter set
-   * @param {(err: object) => ({where: string, message: string} | null)} o.showCoreError  put a core error next to its field
-   * @param {(spec: object) => any} o.draw  (spec) => new wasm.ChartHandle(spec)
-   * @param {string} o.version
-   * @param {(err: Error) => void} o.onChartError
-   * @param {(params: object) => string} [o.describeInputs]  the shown run's inputs that differ from the form
-   */
-  constructor({ root, calc, readInput, showCoreError, draw, version, onChartError, describeInputs = () => '' }) {
-    this.root = root;
-    this.describeInputs = describeInputs;
-    this.calc = calc;
-    this.readInput = readInput;
-    this.showCoreError = showCoreError;
-    this.version = version;
-    this.$ = (s) => root.querySelector(s);
+export class DynamicsView extends TabView {
+  /** @param {import('./view.js').TabViewOptions} o */
+  constructor(o) {
+    super(o);
+    const { draw } = o;
+    const { root, describeInputs, onChartError } = this;
     this.running = null; // {id, key}
     this.runBtn = this.$('#dyn-run');
     this.cancelBtn = this.$('#dyn-cancel');
@@ -85,7 +65,7 @@ export class DynamicsView {
     this.slot = new ResultSlot({
       root,
       banner: this.$('#dyn-stale'),
-      inputKey: () => this.#currentKey(),
+      inputKey: () => this.inputKey(),
       describeInputs,
       staleText: (forWhat) => `Stale — the inputs changed since this run. The results below are for the earlier inputs${forWhat ? ` (${forWhat})` : ''}; run again to update them.`,
       refuse: {
@@ -98,7 +78,6 @@ export class DynamicsView {
     this.cancelBtn.addEventListener('click', () => this.cancel());
     this.tables = new DynamicsResults(this.$); // cards and tables (www/views/dynamics-results.js)
 
-    const legendAfter = (c) => (c.nextElementSibling?.classList.contains('legend') ? c.nextElementSibling : null);
     this.periods = 4;
     this.forceComp = 'x';
     this.teQty = 'dte';
@@ -240,23 +219,8 @@ export class DynamicsView {
     this.#updateStale();
   }
 
-  #currentKey() {
-    const { params, errors } = this.readInput();
-    return errors.length ? null : JSON.stringify(params);
-  }
-
   #updateStale() {
     this.slot.refresh();
-  }
-
-  /** The results on screen (null before the first run). */
-  get result() {
-    return this.slot.result;
-  }
-
-  /** Null when the shown results can be exported, else why not. */
-  exportBlocker() {
-    return this.slot.exportBlocker();
   }
 
   provenance(kind) {
@@ -376,23 +340,42 @@ export class DynamicsView {
       return;
     }
     this.slot.result = { report, key, params, computed_at: new Date().toISOString(), timing: t, elapsed_ms: msg.elapsed_ms };
+    const failed = (e) => {
+      this.errorBox.hidden = false;
+      this.errorBox.textContent = `Could not show the dynamics results: ${e.message}`;
+    };
     const t0 = performance.now();
     try {
       this.#show(report);
     } catch (e) {
-      this.errorBox.hidden = false;
-      this.errorBox.textContent = `Could not show the dynamics results: ${e.message}`;
+      failed(e);
     }
     const t1 = performance.now();
-    this.root.dataset.outcome = outcome.kind;
-    this.#setProgress(outcome.kind === 'Completed' ? 1 : 0, `${outcomeText(outcome)} · ${timing}`, outcome.kind === 'Completed' ? 'done' : 'failed');
-    this.$('#dyn-run-info').textContent = this.#runInfo(report, t, msg.elapsed_ms, t1 - t0);
     this.#updateStale();
-    performance.measure('geardyn:dynamics-run', {
-      start: clickAt, end: t1, detail: { worker_ms: msg.elapsed_ms, ...t, draw_ms: t1 - t0 },
+    // The charts out of view (all of them below the cards and tables, on a first run) are drawn
+    // after the frame that shows the cards, as the stiffness tab does: the cards do not wait for
+    // them. Run stays disabled until then, so the next run cannot overtake this one's drawing.
+    this.runBtn.disabled = true;
+    afterPaint((framedAt) => {
+      if (framedAt !== null) performance.measure('geardyn:dynamics-cards', { start: clickAt, end: framedAt, detail: { worker_ms: msg.elapsed_ms, cards_ms: t1 - t0 } });
+      const t2 = performance.now();
+      try {
+        this.drawVisible();
+      } catch (e) {
+        failed(e);
+      }
+      const t3 = performance.now();
+      const drawMs = t1 - t0 + (t3 - t2);
+      this.runBtn.disabled = false;
+      this.root.dataset.outcome = outcome.kind;
+      this.#setProgress(outcome.kind === 'Completed' ? 1 : 0, `${outcomeText(outcome)} · ${timing}`, outcome.kind === 'Completed' ? 'done' : 'failed');
+      this.$('#dyn-run-info').textContent = this.#runInfo(report, t, msg.elapsed_ms, drawMs);
+      performance.measure('geardyn:dynamics-run', {
+        start: clickAt, end: t3, detail: { worker_ms: msg.elapsed_ms, ...t, draw_ms: drawMs, cards_ms: t1 - t0, charts_later_ms: t3 - t2 },
+      });
+      this.revision = (this.revision ?? 0) + 1;
+      this.root.dataset.revision = String(this.revision);
     });
-    this.revision = (this.revision ?? 0) + 1;
-    this.root.dataset.revision = String(this.revision);
   }
 
   #runInfo(r, t, elapsed, drawMs) {
@@ -415,16 +398,19 @@ export class DynamicsView {
 
 
 
+  /** Cards, tables and peaks, and the charts in view (the others: drawVisible, after the next frame). */
   #show(report) {
+    const complete = report.outcome?.kind === 'Completed';
+    // Charts first, while the layout is still clean from the last frame (as the stiffness tab).
+    const now = complete && !this.root.hidden ? this.charts.filter(inView) : [];
+    for (const c of this.charts) c.set(complete ? report : null);
+    drawCharts(now);
     this.tables.show(report, this.result?.params);
     this.#showPeaks(report);
     this.#showAccelPeaks(report);
     this.body.hidden = false;
-    const complete = report.outcome?.kind === 'Completed';
     this.$('#dyn-charts').hidden = !complete;
     this.$('#dyn-accel').hidden = !complete || !Array.isArray(report.spectra?.gears) || !report.spectra.gears.some((g) => g?.accel_x || g?.accel_z);
-    for (const c of this.charts) c.set(complete ? report : null);
-    if (complete) this.drawVisible();
   }
 
   /** Draw the charts that are not current, if the tab is visible (else when it is shown). */
