@@ -2,10 +2,15 @@
 // given, one at a time, each as an independent Simulation (sweep_point_params for x, then for y, as
 // src/map.rs `run_cell`).
 //   in : {type: 'cell', index, params, axes: [[parameter, value], [parameter, value]], chunk_steps}
+//        {type: 'montecarlo', index, params, request, sample | nominal: true}   one Monte Carlo task of
+//                          runMonteCarlo: wasm montecarlo_sample(params, request, sample) or
+//                          montecarlo_nominal(params, request)
 //        {type: 'crash'}   test-only: the next cell throws an uncaught error (the pool restarts
 //                          this worker and runs the cell again)
 //   out: {type: 'ready'} once; {type: 'progress', index, fraction};
 //        {type: 'cell', index, cell: {x, y, result, error}, elapsed_ms}
+//        {type: 'montecarlo', index, point: {sample} | {nominal} | {error}, elapsed_ms}   (a bad input
+//                          is the point's typed error; a trap kills the worker: the task is re-run)
 import { parentPort, workerData } from 'node:worker_threads';
 import { readFile } from 'node:fs/promises';
 import { pathToFileURL } from 'node:url';
@@ -53,6 +58,19 @@ function runCell({ index, params, axes, chunk_steps: chunk = 2000 }) {
 parentPort.on('message', (msg) => {
   if (msg.type === 'crash') {
     crashNext = true;
+    return;
+  }
+  if (msg.type === 'montecarlo') {
+    if (crashNext) throw new Error('test-only crash of a Monte Carlo worker');
+    const t0 = performance.now();
+    let point;
+    try {
+      point = msg.nominal ? { nominal: wasm.montecarlo_nominal(msg.params, msg.request) } : { sample: wasm.montecarlo_sample(msg.params, msg.request, msg.sample) };
+    } catch (e) {
+      if (!isInputError(e)) throw e;
+      point = { error: e };
+    }
+    parentPort.postMessage({ type: 'montecarlo', index: msg.index, point, elapsed_ms: performance.now() - t0 });
     return;
   }
   if (msg.type !== 'cell') return;

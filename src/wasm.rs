@@ -988,3 +988,47 @@ pub fn montecarlo_summary(
             .and_then(|r| r.summary(&d))
     }))
 }
+
+// ---- Monte Carlo panel (issue 12, branch mcpage) ----------------------------------------------
+
+/// What [`montecarlo_nominal`] returns: the CLI's `grade`, `seed`, `tolerances` and `nominal`.
+#[derive(tsify::Tsify, Serialize)]
+struct MonteCarloNominal {
+    grade: u32,
+    seed: u64,
+    /// Per stage: the ISO 1328-1:2013 tolerances of pinion and wheel and the misalignment bound.
+    #[tsify(type = "{ pinion: GearTolerances; wheel: GearTolerances; misalignment_m: number }[]")]
+    tolerances: [crate::montecarlo::StageTolerances; 2],
+    /// The base design's measures (no deviations drawn) on the samples' models (`null` when the
+    /// base design fails; then `error` holds its error object).
+    nominal: Option<crate::montecarlo::SampleMeasures>,
+    #[tsify(type = "GearError | null")]
+    error: Option<serde_json::Value>,
+}
+
+/// The nominal design of a tolerance Monte Carlo (`geardyn montecarlo --json`'s `grade`, `seed`,
+/// `tolerances` and `nominal`, the same numbers): the tolerances of every gear at `request.grade`
+/// and STE p2p / DTE 1× / contact-loss share of the base parameter set on the models the samples
+/// use (contact mesh model, no time histories or spectra). Bad input (grade, samples, bins, points,
+/// the parameter set, a gear outside the tolerance formulae) throws the error object; a base design
+/// whose run fails gives `nominal: null` and its error in `error`, as the CLI does.
+#[wasm_bindgen(unchecked_return_type = "MonteCarloNominal")]
+pub fn montecarlo_nominal(
+    #[wasm_bindgen(unchecked_param_type = "ReducerParams")] params: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "MonteCarloRequest | undefined | null")] request: JsValue,
+) -> Result<JsValue, JsValue> {
+    use crate::montecarlo::{measure, prepare, stage_tolerances, MonteCarloRequest};
+    to_js((|| {
+        let (plan, opts) = options_of::<MonteCarloRequest>(Some(&request))?.plan()?;
+        let p = params_of(&params)?;
+        let tolerances = stage_tolerances(&p, plan.grade)?;
+        let r = measure(prepare(&p), &opts);
+        Ok(MonteCarloNominal {
+            grade: plan.grade,
+            seed: plan.seed,
+            tolerances,
+            nominal: r.as_ref().ok().copied(),
+            error: r.as_ref().err().map(GearError::to_json),
+        })
+    })())
+}

@@ -9,7 +9,9 @@
 //   run.cancel();  await run.promise  → {done, total, cancelled, failed}
 //
 // tasks[i] = the 'point' payload of task i ({params, axes, spectra, measures, chunk_steps}; the pool
-// adds index). onProgress gets {done, total, fraction, running: [{index, fraction, phase}]}: fraction
+// adds index). A task's `job` names another worker job kind that answers the same way (one 'point'
+// message, then its result): 'montecarlo' (a Monte Carlo sample, www/views/studies/montecarlo.js).
+// onProgress gets {done, total, fraction, running: [{index, fraction, phase}]}: fraction
 // = (points done + the running points' own fractions) / total. One cancel stops every worker: the
 // queue is dropped and every running point is cancelled (it stops within one chunk and posts no
 // point). A worker that crashes (error event, wasm trap, hang past its timeout) is restarted by its
@@ -111,7 +113,7 @@ export class WorkerPool {
         attempts[index] += 1;
         const r = { worker, job: null, fraction: 0, phase: 'start', posted: false };
         running.set(index, r);
-        r.job = worker.request('point', { ...tasks[index], index }, {
+        r.job = worker.request(tasks[index].job ?? 'point', { ...tasks[index], index }, {
           onProgress: (p) => {
             if (r.posted || !Number.isFinite(p.point_fraction)) return;
             r.fraction = p.point_fraction;

@@ -27,6 +27,15 @@
 //                           cellMeasures). Emits one 'point' message {index, x, point: {x, y?, result
 //                           | measures, error}, elapsed_ms} (none when cancelled), then the result
 //                           {ok: {index, cancelled}}; progress {point: index, point_fraction, phase}
+//          kind 'montecarlo': {params, request, sample, nominal?, index}   one task of the Studies Monte
+//                           Carlo (www/views/studies/montecarlo.js, on the pool): wasm
+//                           montecarlo_sample(params, request, sample) — the CLI's draws[sample] — or,
+//                           with nominal: true, montecarlo_nominal(params, request) (the tolerances and
+//                           the base design's measures). Emits one 'point' message {index (the pool's
+//                           task index), point: {sample} | {nominal} | {error}, elapsed_ms}, then
+//                           {ok: {index, cancelled}}; a bad input is the point's {error} (the typed
+//                           error object); a wasm trap fails the job (the pool re-runs it on a fresh
+//                           worker). One wasm call (~0.2 s a sample): a cancel is seen before it starts.
 //          kind 'validation': {}                 the core's validation checks ({ok: [check…]})
 //          kind 'ltca'    : {params, request}   loaded tooth contact analysis of both stages
 //                           (the core's ltca(params, request); request = LtcaRequest)
@@ -215,6 +224,22 @@ const handlers = {
       point = { ...at, result: env.ok, error: null };
     }
     ctx.emit('point', { index, x, point, elapsed_ms: performance.now() - t0 });
+    return { ok: { index, cancelled: false } };
+  },
+  async montecarlo(msg, ctx) {
+    const index = msg.index;
+    await ctx.yieldToEvents(); // a cancel already queued is seen before the sample starts
+    if (ctx.isCancelled()) return { ok: { index, cancelled: true } };
+    const nominal = msg.nominal === true;
+    const f = nominal ? wasm.montecarlo_nominal : wasm.montecarlo_sample;
+    if (typeof f !== 'function') return { error: { kind: 'Unavailable', message: 'this build of the wasm module has no Monte Carlo exports (rebuild pkg/)' } };
+    ctx.progress({ point: index, point_fraction: 0, phase: nominal ? 'nominal' : 'sample' });
+    const t0 = performance.now();
+    const request = msg.request && typeof msg.request === 'object' ? msg.request : undefined;
+    // A bad input is this task's result; a trap (not an input error) is rethrown: the job fails.
+    const env = call(() => (nominal ? wasm.montecarlo_nominal(msg.params, request) : wasm.montecarlo_sample(msg.params, request, msg.sample)));
+    const point = env.error ? { error: env.error } : nominal ? { nominal: env.ok } : { sample: env.ok };
+    ctx.emit('point', { index, point, elapsed_ms: performance.now() - t0 });
     return { ok: { index, cancelled: false } };
   },
   async sweep(msg, ctx) {
