@@ -21,6 +21,7 @@ import { campbellSpec } from './campbell.js';
 import { waterfallSpec } from './waterfall.js';
 import { WorkerPool, defaultPoolSize, MAX_POOL_SIZE } from '../../pool.js';
 import { MapStudy } from './map.js';
+import { MonteCarloStudy } from './montecarlo.js';
 
 const CHUNK_STEPS = 2000;
 
@@ -103,12 +104,23 @@ export class StudiesView {
     this.mapStudy = new MapStudy({
       root: this.$('#map-study'),
       pool: () => this.#pool(),
-      busy: () => !!this.running,
+      busy: () => !!this.running || !!this.mcStudy?.running,
       readInput,
       core,
       loadParams,
       draw,
       onChartError,
+    });
+    this.mcStudy = new MonteCarloStudy({
+      root: this.$('#mc-study'),
+      pool: () => this.#pool(),
+      busy: () => !!this.running || !!this.mapStudy?.running,
+      readInput,
+      core,
+      version,
+      draw,
+      onChartError,
+      describeInputs,
     });
   }
 
@@ -184,6 +196,7 @@ export class StudiesView {
   inputChanged() {
     this.#updateStale();
     this.mapStudy?.refreshStale();
+    this.mcStudy?.refreshStale();
   }
 
   #updateStale() {
@@ -225,9 +238,9 @@ export class StudiesView {
   run() {
     if (this.running) return;
     this.errorBox.hidden = true;
-    if (this.mapStudy?.running) {
+    if (this.mapStudy?.running || this.mcStudy?.running) {
       this.errorBox.hidden = false;
-      this.errorBox.textContent = 'The design map below is running on the worker pool: wait for it or cancel it first.';
+      this.errorBox.textContent = 'A study below (the design map or the Monte Carlo) is running on the worker pool: wait for it or cancel it first.';
       return;
     }
     const { params, errors } = this.readInput();
@@ -501,6 +514,7 @@ export class StudiesView {
 
   drawVisible() {
     this.mapStudy?.drawVisible();
+    this.mcStudy?.drawVisible();
     if (this.root.hidden || this.body.hidden) return;
     try {
       drawCharts(this.plots.filter((v) => v.data && !v.current));
