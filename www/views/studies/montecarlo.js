@@ -66,6 +66,13 @@ export class MonteCarloStudy {
     this.$ = (s) => root.querySelector(s);
     this.running = null;
     this.inputs = Object.fromEntries(FIELDS.map((k) => [k, /** @type {HTMLInputElement | HTMLSelectElement} */ (this.$(`#mc-${k}`))]));
+    this.charts = [];
+    if (typeof core?.montecarlo_summary !== 'function' || typeof core?.montecarlo_nominal !== 'function') {
+      // A wasm build without the Monte Carlo exports (an old pkg/): say so instead of failing.
+      this.$('#mc-run').disabled = true;
+      this.$('#mc-progress .ptext').textContent = 'Unavailable: this build of the wasm module has no Monte Carlo exports (rebuild pkg/).';
+      return;
+    }
     this.#fillGrades();
     this.limits = this.#limits();
     this.$('#mc-samples-note').textContent = `1…${this.limits.samples ?? '?'}`;
@@ -91,7 +98,6 @@ export class MonteCarloStudy {
       isEmpty: (mc) => !mc.samples.some(Boolean),
       busy: () => (this.running ? 'Not exported: the Monte Carlo is still running (wait for it or cancel it).' : null),
     });
-    this.charts = [];
     if (draw) this.#buildCharts(draw, onChartError);
     this.#setupChanged();
   }
@@ -191,7 +197,7 @@ export class MonteCarloStudy {
 
   /** Recompute the stale flag (call on every input change). */
   refreshStale() {
-    this.slot.refresh();
+    this.slot?.refresh();
   }
 
   /** The Monte Carlo shown (running or finished), or null. */
