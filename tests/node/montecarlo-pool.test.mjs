@@ -134,3 +134,23 @@ test('runMonteCarlo: bad input is the core typed error before any work; an Abort
   await assert.rejects(p, /stop/);
   assert.ok(n >= 2 && n < 40, `samples done ${n}`);
 });
+
+test('wasm montecarlo_nominal: the CLI tolerances bitwise and nominal measures within 1e-12; typed errors', () => {
+  const nom = wasm.montecarlo_nominal(params, request);
+  assert.equal(nom.grade, 6);
+  assert.equal(nom.seed, 1);
+  assert.equal(nom.error, null);
+  assert.equal(bitwise(nom.tolerances, native.tolerances, '', true), null);
+  const r = maxRel(nom.nominal, native.nominal);
+  assert.ok(r.rel <= 1e-12, r.at);
+  // Class 6 of the preset's stage-1 pinion (m_n 2.75 mm): a single-pitch tolerance f_pT of a few µm.
+  assert.ok(nom.tolerances[0].pinion.single_pitch_m > 3e-6 && nom.tolerances[0].pinion.single_pitch_m < 10e-6);
+  assert.equal(nom.tolerances[0].misalignment_m, Math.max(nom.tolerances[0].pinion.helix_slope_m, nom.tolerances[0].wheel.helix_slope_m));
+  // A coarser class has larger tolerances (ISO 1328-1: a factor √2 per class).
+  const c7 = wasm.montecarlo_nominal(params, { ...request, grade: 7 });
+  const ratio = c7.tolerances[0].pinion.single_pitch_m / nom.tolerances[0].pinion.single_pitch_m;
+  assert.ok(ratio > 1.3 && ratio < 1.5, String(ratio));
+  assert.throws(() => wasm.montecarlo_nominal(params, { grade: 0 }), (e) => e.kind === 'InvalidParameter' && e.parameter === 'grade');
+  assert.throws(() => wasm.montecarlo_nominal(params, { points: 0 }), (e) => e.kind === 'InvalidParameter' && e.parameter === 'ltca.points');
+  assert.throws(() => wasm.montecarlo_nominal({ ...params, stages: [] }, request), (e) => typeof e.kind === 'string');
+});
