@@ -301,9 +301,12 @@ export class MonteCarloStudy {
     return mc.samples.reduce((a, s) => a + (s ? 1 : 0), 0);
   }
 
-  /** The core's summary of the samples done (index order; only their `result` is read). */
+  /**
+   * The core's summary of the samples done (index order). It reads only each sample's `result`, so
+   * only that is sent (not the draws' pitch-deviation lists: the text the wasm parses stays small).
+   */
   #summarize(mc) {
-    const docs = mc.samples.filter(Boolean);
+    const docs = mc.samples.filter(Boolean).map((d) => ({ result: d.result }));
     try {
       return this.core.montecarlo_summary(mc.request, docs);
     } catch (e) {
@@ -319,11 +322,14 @@ export class MonteCarloStudy {
     this.$('#mc-progress .ptext').textContent = text;
   }
 
-  /** Summarise and re-render at most every 250 ms while samples arrive. */
+  /**
+   * Summarise and re-render at most once a second while samples arrive (the four charts take main-
+   * thread time, which on a 2-core machine the workers would otherwise have).
+   */
   #schedule(mc) {
     if (this.pending) return;
     this.pending = true;
-    const wait = Math.max(0, 250 - (performance.now() - (this.lastRender ?? 0)));
+    const wait = Math.max(0, 1000 - (performance.now() - (this.lastRender ?? 0)));
     setTimeout(() => requestAnimationFrame(() => {
       this.pending = false;
       this.lastRender = performance.now();
