@@ -191,7 +191,7 @@ export class MonteCarloStudy {
 
   #setupChanged() {
     const s = this.#readSetup();
-    this.$('#mc-count').textContent = s.error ? '' : `${s.request.samples} sample${s.request.samples === 1 ? '' : 's'} (2 LTCA + 1 dynamics run each) + the nominal design`;
+    this.$('#mc-count').textContent = s.error ? '' : `${s.request.samples} sample${s.request.samples === 1 ? '' : 's'} (each: the LTCA of both stages + a contact-model dynamics run) + the nominal design`;
     this.refreshStale();
   }
 
