@@ -1001,6 +1001,7 @@ struct MonteCarloNominal {
     tolerances: [crate::montecarlo::StageTolerances; 2],
     /// The base design's measures (no deviations drawn) on the samples' models (`null` when the
     /// base design fails; then `error` holds its error object).
+    #[tsify(type = "SampleMeasures | null")]
     nominal: Option<crate::montecarlo::SampleMeasures>,
     #[tsify(type = "GearError | null")]
     error: Option<serde_json::Value>,
