@@ -14,15 +14,16 @@ use crate::sweep::{self, SweepParameter};
 use crate::{report, Design};
 use argmin::core::{CostFunction, Executor, State, TerminationReason, TerminationStatus};
 use argmin::solver::neldermead::NelderMead;
-use serde::Serialize;
-use std::cell::RefCell;
+use serde::{Deserialize, Serialize};
+use std::cell::{Cell, RefCell};
 
 /// The quantity minimised, per stage (the stages weighted).
 #[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Objective {
-    /// DTE amplitude at 1× mesh frequency [m].
+    /// DTE amplitude at 1× mesh frequency [m] (also read as the CLI's `dte_1x`).
+    #[serde(alias = "dte_1x")]
     Dte1x,
     /// Loaded STE p2p at the design load (LTCA, default options) [m].
     SteP2p,
@@ -30,7 +31,8 @@ pub enum Objective {
     Tau,
     /// Mesh-stiffness fluctuation ΔK [N/m].
     DeltaK,
-    /// RMS dynamic normal mesh force [N].
+    /// RMS dynamic normal mesh force [N] (also read as the CLI's `rms_fn`).
+    #[serde(alias = "rms_fn")]
     RmsMeshForce,
 }
 
@@ -44,7 +46,9 @@ pub const PENALTY_INVALID: f64 = 1e6;
 pub const PENALTY_CONSTRAINT: f64 = 1e3;
 
 /// One parameter and its bounds (display units of the axis: °, mm, µm, N·m, rpm, -).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify))]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ParameterBound {
     pub parameter: SweepParameter,
     pub min: f64,
@@ -90,7 +94,9 @@ impl ParameterBound {
 }
 
 /// Constraints on a design.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify))]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
 pub struct Constraints {
     /// Smallest total contact ratio ε_γ of each stage [-].
     pub min_eps_gamma: Option<f64>,
@@ -98,19 +104,41 @@ pub struct Constraints {
     pub max_axial_force_n: Option<f64>,
 }
 
-/// A checked optimisation request.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// A checked optimisation request. Read from JSON (the wasm API) with the CLI's defaults for
+/// every field but `bounds`: objective `dte_1x`, weights [1, 1], no constraints, 100 iterations,
+/// tolerance 1e-4.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify))]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct OptimizeRequest {
+    #[serde(default = "default_objective")]
     pub objective: Objective,
     /// Weight of each stage's objective (≥ 0, not both 0); each stage is divided by its value at
     /// the base design so that the weights compare like with like.
+    #[serde(default = "default_weights")]
     pub stage_weights: [f64; 2],
     pub bounds: Vec<ParameterBound>,
+    #[serde(default)]
     pub constraints: Constraints,
+    #[serde(default = "default_max_iterations")]
     pub max_iterations: u64,
     /// Stop when the standard deviation of the simplex's values is below this [-] (normalised
     /// objective).
+    #[serde(default = "default_tolerance")]
     pub tolerance: f64,
+}
+
+fn default_objective() -> Objective {
+    Objective::Dte1x
+}
+fn default_weights() -> [f64; 2] {
+    [1.0, 1.0]
+}
+fn default_max_iterations() -> u64 {
+    100
+}
+fn default_tolerance() -> f64 {
+    1e-4
 }
 
 impl OptimizeRequest {
@@ -130,6 +158,18 @@ impl OptimizeRequest {
             });
         }
         for (i, a) in self.bounds.iter().enumerate() {
+            // `ParameterBound::parse` refuses these for the CLI; a request read from JSON is
+            // checked here
+            if a.max <= a.min {
+                return Err(GearError::InvalidParameter {
+                    name: format!("--param.{}.max", a.parameter.name()),
+                    value: a.max,
+                    min: a.min,
+                    max: f64::INFINITY,
+                    range: format!("({}, ∞) (above the lower bound)", a.min),
+                    unit: String::new(),
+                });
+            }
             for b in &self.bounds[..i] {
                 if overlap(a.parameter, b.parameter) {
                     return Err(axis_error(
@@ -193,6 +233,7 @@ impl OptimizeRequest {
 }
 
 /// The measures of one design that the optimiser reads.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify))]
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Evaluated {
     /// The objective of each stage (SI) [stage 1, stage 2].
@@ -257,6 +298,7 @@ fn violation(c: &Constraints, eps_gamma: &[f64; 2], axial_n: f64) -> f64 {
 }
 
 /// One evaluation of the search.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify))]
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Evaluation {
     pub evaluation: usize,
@@ -271,7 +313,9 @@ pub struct Evaluation {
 }
 
 /// A design and its measures.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify))]
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(target_arch = "wasm32", tsify(missing_as_null))]
 pub struct DesignPoint {
     pub x: Vec<f64>,
     /// A valid design inside the bounds that meets every constraint.
@@ -295,7 +339,9 @@ pub enum Termination {
 }
 
 /// The result of a search.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify))]
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(target_arch = "wasm32", tsify(missing_as_null))]
 pub struct OptimizeReport {
     pub geardyn_version: &'static str,
     pub request: OptimizeRequest,
@@ -317,11 +363,16 @@ pub struct OptimizeReport {
     pub minimum_tau_grid: usize,
 }
 
+/// `progress(evaluations so far, best value so far)`, called after every evaluation of the search.
+pub type Progress<'a> = Option<&'a dyn Fn(usize, f64)>;
+
 struct Problem<'a> {
     base: &'a ReducerParams,
     req: &'a OptimizeRequest,
     reference: [f64; 2],
     history: RefCell<Vec<Evaluation>>,
+    progress: Progress<'a>,
+    best: Cell<f64>,
 }
 
 impl Problem<'_> {
@@ -401,28 +452,35 @@ impl CostFunction for Problem<'_> {
             feasible: error.is_none() && e.is_some_and(|e| e.violation == 0.0),
             error,
         });
+        drop(h);
+        if let Some(progress) = self.progress {
+            self.best.set(self.best.get().min(value));
+            progress(n + 1, self.best.get());
+        }
         Ok(value)
     }
 }
 
-/// Run the search on `base` (the request validated first). `progress(evaluations)` is not
-/// offered: the CLI prints the history at the end.
+/// Run the search on `base` (the request validated first).
 pub fn optimize(base: &ReducerParams, req: &OptimizeRequest) -> Result<OptimizeReport, GearError> {
-    run(base, req, true)
+    run(base, req, true, None)
 }
 
-/// [`optimize`] without the minimum-τ grid.
-fn optimize_without_tau(
+/// [`optimize`] with `progress(evaluations, best value so far)` after every evaluation (the
+/// page's progress; the numbers are the same).
+pub fn optimize_with_progress(
     base: &ReducerParams,
     req: &OptimizeRequest,
+    progress: &dyn Fn(usize, f64),
 ) -> Result<OptimizeReport, GearError> {
-    run(base, req, false)
+    run(base, req, true, Some(progress))
 }
 
 fn run(
     base: &ReducerParams,
     req: &OptimizeRequest,
     with_tau: bool,
+    progress: Progress,
 ) -> Result<OptimizeReport, GearError> {
     req.validate(base)?;
     let n = req.bounds.len();
@@ -445,6 +503,8 @@ fn run(
         req,
         reference,
         history: RefCell::new(Vec::new()),
+        progress,
+        best: Cell::new(f64::INFINITY),
     };
     let mut simplex = vec![u0.clone()];
     for i in 0..n {
@@ -558,6 +618,7 @@ fn run(
 }
 
 /// One point of a Pareto front: the optimum under an axial-force bound.
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify))]
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ParetoPoint {
     /// The bound |F_ax| ≤ this [N].
@@ -572,12 +633,62 @@ pub struct ParetoPoint {
 /// optimum without an axial bound, one Nelder–Mead run each for the others (the request's own
 /// axial bound is replaced). The ends are where the front can be known
 /// without a global search: a local optimiser may leave a point above the true front.
+/// [`pareto_plan`] then [`pareto_point`] for each bound, one after another.
 pub fn pareto_axial(
     base: &ReducerParams,
     req: &OptimizeRequest,
     free: &OptimizeReport,
     points: usize,
 ) -> Result<Vec<ParetoPoint>, GearError> {
+    pareto_plan(base, req, &ParetoFree::of(free), points)?
+        .into_iter()
+        .map(|step| match step.point {
+            Some(p) => Ok(p),
+            None => pareto_point(base, req, step.max_axial_force_n, None),
+        })
+        .collect()
+}
+
+/// What a Pareto plan needs of the optimum without an axial bound.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ParetoFree {
+    /// Its `reference_objective` (the normalisation) [SI].
+    pub reference_objective: [f64; 2],
+    /// The static net axial force on the intermediate shaft at its optimum [N] (None: no valid
+    /// optimum).
+    pub optimum_axial_n: Option<f64>,
+}
+
+impl ParetoFree {
+    pub fn of(free: &OptimizeReport) -> Self {
+        Self {
+            reference_objective: free.reference_objective,
+            optimum_axial_n: free.optimum.measures.map(|m| m.intermediate_shaft_axial_n),
+        }
+    }
+}
+
+/// One point of a Pareto plan: its axial bound, and the point itself when it needs no search (the
+/// box's end of least |F_ax|).
+#[cfg_attr(target_arch = "wasm32", derive(tsify::Tsify))]
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(target_arch = "wasm32", tsify(missing_as_null))]
+pub struct ParetoStep {
+    /// The bound |F_ax| ≤ this [N].
+    pub max_axial_force_n: f64,
+    /// Set when evaluated already (no search); else [`pareto_point`] with this bound.
+    pub point: Option<ParetoPoint>,
+}
+
+/// The `points` axial bounds of [`pareto_axial`] (2…50), the first one evaluated when the box has a
+/// feasible corner or centre: every other point is one independent search ([`pareto_point`]), so
+/// they can run in any order, in parallel.
+pub fn pareto_plan(
+    base: &ReducerParams,
+    req: &OptimizeRequest,
+    free: &ParetoFree,
+    points: usize,
+) -> Result<Vec<ParetoStep>, GearError> {
     check_range(
         "--pareto",
         points as f64,
@@ -587,9 +698,8 @@ pub fn pareto_axial(
     )?;
     let n = req.bounds.len();
     let hi = free
-        .optimum
-        .measures
-        .map(|m| m.intermediate_shaft_axial_n.abs())
+        .optimum_axial_n
+        .map(f64::abs)
         .ok_or_else(|| GearError::InvalidParameter {
             name: "--pareto".into(),
             value: points as f64,
@@ -639,7 +749,7 @@ pub fn pareto_axial(
         }
     }
     let reference = free.reference_objective;
-    (0..points)
+    Ok((0..points)
         .map(|k| {
             if let (0, Some((x, e))) = (k, &lo_x) {
                 // the bound's end: the box point itself (a search would approach it only
@@ -647,37 +757,53 @@ pub fn pareto_axial(
                 let value = (0..2)
                     .map(|s| req.stage_weights[s] * e.objective[s] / reference[s])
                     .sum();
-                return Ok(ParetoPoint {
+                return ParetoStep {
                     max_axial_force_n: lo,
-                    termination: Termination::Other {
-                        reason:
-                            "least |F_ax| over the box's corners and centre, evaluated (no search)"
-                                .into(),
-                    },
-                    optimum: DesignPoint {
-                        x: x.clone(),
-                        feasible: true,
-                        value,
-                        measures: Some(*e),
-                    },
-                });
+                    point: Some(ParetoPoint {
+                        max_axial_force_n: lo,
+                        termination: Termination::Other {
+                            reason:
+                                "least |F_ax| over the box's corners and centre, evaluated (no search)"
+                                    .into(),
+                        },
+                        optimum: DesignPoint {
+                            x: x.clone(),
+                            feasible: true,
+                            value,
+                            measures: Some(*e),
+                        },
+                    }),
+                };
             }
-            let f_max = lo + (hi - lo) * k as f64 / (points - 1) as f64;
-            let r = OptimizeRequest {
-                constraints: Constraints {
-                    max_axial_force_n: Some(f_max.max(1e-9)),
-                    ..req.constraints
-                },
-                ..req.clone()
-            };
-            let o = optimize_without_tau(base, &r)?;
-            Ok(ParetoPoint {
-                max_axial_force_n: f_max,
-                termination: o.termination,
-                optimum: o.optimum,
-            })
+            ParetoStep {
+                max_axial_force_n: lo + (hi - lo) * k as f64 / (points - 1) as f64,
+                point: None,
+            }
         })
-        .collect()
+        .collect())
+}
+
+/// One point of the front: the optimum (no minimum-τ grid) with |F_ax| ≤ `max_axial_force_n` in
+/// place of the request's own axial bound; `progress` as in [`optimize_with_progress`].
+pub fn pareto_point(
+    base: &ReducerParams,
+    req: &OptimizeRequest,
+    max_axial_force_n: f64,
+    progress: Progress,
+) -> Result<ParetoPoint, GearError> {
+    let r = OptimizeRequest {
+        constraints: Constraints {
+            max_axial_force_n: Some(max_axial_force_n.max(1e-9)),
+            ..req.constraints
+        },
+        ..req.clone()
+    };
+    let o = run(base, &r, false, progress)?;
+    Ok(ParetoPoint {
+        max_axial_force_n,
+        termination: o.termination,
+        optimum: o.optimum,
+    })
 }
 
 /// The value a parameter has in `p` (display units).

@@ -988,3 +988,204 @@ pub fn montecarlo_summary(
             .and_then(|r| r.summary(&d))
     }))
 }
+
+// ---- optimiser (issue 12, `geardyn optimize`): optimize, pareto_plan, pareto_point ----------------
+
+/// The request's error names in the wasm API: the CLI's flags → the request's fields
+/// (`--param.beta_stage1_deg.max` → `bounds.beta_stage1_deg.max`, `--weights` → `stage_weights`, …).
+fn optimize_error(e: GearError) -> JsValue {
+    const NAMES: [(&str, &str); 7] = [
+        ("--param", "bounds"),
+        ("--weights", "stage_weights"),
+        ("--min-eps-gamma", "constraints.min_eps_gamma"),
+        ("--max-axial-force-n", "constraints.max_axial_force_n"),
+        ("--max-iterations", "max_iterations"),
+        ("--tolerance", "tolerance"),
+        ("--pareto", "points"),
+    ];
+    let mut v = e.to_json();
+    let old = v
+        .get("parameter")
+        .and_then(|p| p.as_str())
+        .unwrap_or_default()
+        .to_string();
+    if let Some((from, to)) = NAMES.iter().find(|(from, _)| old.starts_with(from)) {
+        let new = format!("{to}{}", &old[from.len()..]);
+        if let Some(obj) = v.as_object_mut() {
+            for key in ["parameter", "name"] {
+                if obj.get(key).and_then(|x| x.as_str()) == Some(old.as_str()) {
+                    obj.insert(key.into(), new.clone().into());
+                }
+            }
+            if let Some(m) = obj.get("message").and_then(|m| m.as_str()) {
+                let m = m.replacen(&old, &new, 1);
+                obj.insert("message".into(), m.into());
+            }
+        }
+    }
+    v.serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .unwrap_or_else(|_| JsValue::from_str(&e.to_string()))
+}
+
+/// The base parameter set and the request of an optimisation, checked before any work (the CLI's
+/// order: the parameter set, then the request). Spectra and time histories are off, as the CLI's
+/// `optimize` runs (they change no measure).
+fn optimize_input(
+    params: &JsValue,
+    request: &JsValue,
+) -> Result<(ReducerParams, crate::optimize::OptimizeRequest), GearError> {
+    let mut p = params_of(params)?;
+    p.validate()?;
+    p.dynamics.spectra = false;
+    p.dynamics.record_time_series = false;
+    let text = json_text(request, "request")?;
+    let de = &mut serde_json::Deserializer::from_str(&text);
+    let req: crate::optimize::OptimizeRequest =
+        serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = e.path().to_string();
+            GearError::Parse {
+                name: if path == "." || path == "?" {
+                    "request".into()
+                } else {
+                    path
+                },
+                message: e.into_inner().to_string(),
+            }
+        })?;
+    req.validate(&p)?;
+    Ok((p, req))
+}
+
+/// A JS `(evaluations, best) => void` as the core's progress closure (what it throws is ignored:
+/// the search goes on).
+fn js_progress(f: &js_sys::Function) -> impl Fn(usize, f64) + '_ {
+    move |n, best| {
+        let _ = f.call2(
+            &JsValue::NULL,
+            &JsValue::from_f64(n as f64),
+            &JsValue::from_f64(best),
+        );
+    }
+}
+
+fn optimize_js<T: Serialize>(r: Result<T, GearError>) -> Result<JsValue, JsValue> {
+    match r {
+        Ok(v) => to_js(Ok(v)),
+        Err(e) => Err(optimize_error(e)),
+    }
+}
+
+/// Minimise `request.objective` over `request.bounds` (Nelder–Mead, `geardyn optimize --json`: the
+/// same report and numbers, the minimum-τ design included). `on_progress(evaluations, best)` is
+/// called after every evaluation (`evaluations` times in all). Bad input throws the error object
+/// before any work: an unknown parameter or field (`Parse`, naming its path), inverted or invalid
+/// bounds, more than 8 parameters, weights, constraints, iterations (1…10000), tolerance
+/// (`InvalidParameter` naming the request's field). The call runs to its end: to stop it, terminate
+/// the worker it runs in.
+#[wasm_bindgen(unchecked_return_type = "OptimizeReport")]
+pub fn optimize(
+    #[wasm_bindgen(unchecked_param_type = "ReducerParams")] params: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "OptimizeRequest")] request: JsValue,
+    #[wasm_bindgen(unchecked_optional_param_type = "(evaluations: number, best: number) => void")]
+    on_progress: Option<js_sys::Function>,
+) -> Result<JsValue, JsValue> {
+    optimize_js(
+        optimize_input(&params, &request).and_then(|(p, req)| match &on_progress {
+            Some(f) => crate::optimize::optimize_with_progress(&p, &req, &js_progress(f)),
+            None => crate::optimize::optimize(&p, &req),
+        }),
+    )
+}
+
+/// What `pareto_plan` reads of the optimum without an axial bound (an `OptimizeReport`; other
+/// fields are ignored).
+#[derive(Deserialize)]
+struct FreeReport {
+    reference_objective: [f64; 2],
+    optimum: FreeOptimum,
+}
+
+#[derive(Deserialize)]
+struct FreeOptimum {
+    measures: Option<FreeMeasures>,
+}
+
+#[derive(Deserialize)]
+struct FreeMeasures {
+    intermediate_shaft_axial_n: f64,
+}
+
+/// The Pareto front of the objective vs |intermediate-shaft axial force| (`geardyn optimize
+/// --pareto N`), planned: `points` (2…50) axial bounds, from the least |F_ax| over the box's
+/// corners and centre (that point evaluated: `point` set) to |F_ax| of `free_report` — the
+/// `optimize` report of `request` without its `constraints.max_axial_force_n`. Each step whose
+/// `point` is null is one `pareto_point(params, request, step.max_axial_force_n)`, independent of
+/// the others (a pool of workers may run them in any order); in step order they are the CLI's
+/// `pareto[]`.
+#[wasm_bindgen(unchecked_return_type = "ParetoStep[]")]
+pub fn pareto_plan(
+    #[wasm_bindgen(unchecked_param_type = "ReducerParams")] params: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "OptimizeRequest")] request: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "OptimizeReport")] free_report: JsValue,
+    points: f64,
+) -> Result<JsValue, JsValue> {
+    let r = optimize_input(&params, &request).and_then(|(p, req)| {
+        let text = json_text(&free_report, "free_report")?;
+        let de = &mut serde_json::Deserializer::from_str(&text);
+        let free: FreeReport =
+            serde_path_to_error::deserialize(de).map_err(|e| GearError::Parse {
+                name: format!("free_report.{}", e.path()),
+                message: e.into_inner().to_string(),
+            })?;
+        if !(points.fract() == 0.0 && (0.0..=1e6).contains(&points)) {
+            return Err(GearError::InvalidParameter {
+                name: "--pareto".into(),
+                value: points,
+                min: 2.0,
+                max: 50.0,
+                range: "[2, 50] (a whole number)".into(),
+                unit: String::new(),
+            });
+        }
+        crate::optimize::pareto_plan(
+            &p,
+            &req,
+            &crate::optimize::ParetoFree {
+                reference_objective: free.reference_objective,
+                optimum_axial_n: free.optimum.measures.map(|m| m.intermediate_shaft_axial_n),
+            },
+            points as usize,
+        )
+    });
+    optimize_js(r)
+}
+
+/// One point of a planned Pareto front: the optimum of `request` (no minimum-τ grid) with
+/// |F_ax| ≤ `max_axial_force_n` in place of its own axial bound — the CLI's `pareto[k]` for the
+/// plan's bound k. `on_progress` as in `optimize`.
+#[wasm_bindgen(unchecked_return_type = "ParetoPoint")]
+pub fn pareto_point(
+    #[wasm_bindgen(unchecked_param_type = "ReducerParams")] params: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "OptimizeRequest")] request: JsValue,
+    max_axial_force_n: f64,
+    #[wasm_bindgen(unchecked_optional_param_type = "(evaluations: number, best: number) => void")]
+    on_progress: Option<js_sys::Function>,
+) -> Result<JsValue, JsValue> {
+    let r = optimize_input(&params, &request).and_then(|(p, req)| {
+        crate::error::check_range(
+            "max_axial_force_n",
+            max_axial_force_n,
+            (0.0, crate::error::Bound::Inclusive),
+            (f64::INFINITY, crate::error::Bound::Exclusive),
+            "N",
+        )?;
+        let progress = on_progress.as_ref().map(js_progress);
+        crate::optimize::pareto_point(
+            &p,
+            &req,
+            max_axial_force_n,
+            progress.as_ref().map(|f| f as &dyn Fn(usize, f64)),
+        )
+    });
+    optimize_js(r)
+}
