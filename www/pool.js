@@ -67,10 +67,11 @@ export class WorkerPool {
   /**
    * Run tasks on the pool (one run at a time: a second run while one is going throws).
    * @param {object[]} tasks
-   * @param {{onPoint?: (index: number, point: any, msg: any) => void, onProgress?: (p: any) => void}} [h]
+   * @param {{onPoint?: (index: number, point: any, msg: any) => void, onProgress?: (p: any) => void, kind?: string}} [h]
+   *   kind: the worker job of every task ('point'; 'optimize' for the optimiser's tasks)
    * @returns {{promise: Promise<{done: number, total: number, cancelled: boolean, failed: number}>, cancel: () => void}}
    */
-  run(tasks, { onPoint = () => {}, onProgress = () => {} } = {}) {
+  run(tasks, { onPoint = () => {}, onProgress = () => {}, kind = 'point' } = {}) {
     if (this.active) throw new Error('the worker pool is already running');
     const total = tasks.length;
     const queue = tasks.map((_, i) => i);
@@ -89,7 +90,7 @@ export class WorkerPool {
       const list = [];
       for (const [index, r] of running) {
         f += r.fraction;
-        list.push({ index, fraction: r.fraction, phase: r.phase });
+        list.push({ index, fraction: r.fraction, phase: r.phase, detail: r.detail });
       }
       onProgress({ done, total, fraction: total ? (done + f) / total : 1, running: list });
     };
@@ -111,11 +112,12 @@ export class WorkerPool {
         attempts[index] += 1;
         const r = { worker, job: null, fraction: 0, phase: 'start', posted: false };
         running.set(index, r);
-        r.job = worker.request('point', { ...tasks[index], index }, {
+        r.job = worker.request(kind, { ...tasks[index], index }, {
           onProgress: (p) => {
             if (r.posted || !Number.isFinite(p.point_fraction)) return;
             r.fraction = p.point_fraction;
             r.phase = p.phase;
+            r.detail = p; // the worker's progress message (the optimiser's evaluations and best value)
             progress();
           },
           onPoint: (m) => {
@@ -164,11 +166,16 @@ export class WorkerPool {
         );
       }
     };
-    const cancel = () => {
+    // hard: terminate the running points' workers (fresh ones take their places) instead of asking
+    // them — a task inside one long wasm call (the optimiser) cannot see a 'cancel' message.
+    const cancel = ({ hard = false } = {}) => {
       if (cancelled) return;
       cancelled = true;
       queue.length = 0;
-      for (const r of running.values()) r.worker.cancel(r.job.id);
+      for (const r of running.values()) {
+        if (hard) r.worker.restart();
+        else r.worker.cancel(r.job.id);
+      }
       settle();
     };
     this.active = { cancel };
@@ -178,9 +185,9 @@ export class WorkerPool {
     return { promise, cancel };
   }
 
-  /** Cancel the running run, if any. */
-  cancel() {
-    this.active?.cancel();
+  /** Cancel the running run, if any (`{hard: true}`: terminate its workers, see run()). */
+  cancel(o) {
+    this.active?.cancel(o);
   }
 
   /** Test hook: worker k crashes ('throw') or hangs ('hang') on its next job. */

@@ -91,6 +91,20 @@ export class CalcWorker {
     if (this.pending.has(id)) this.worker.postMessage({ id: this.nextId++, kind: 'cancel', target: id });
   }
 
+  /**
+   * Stop every pending job at once: terminate the worker (a job inside one long wasm call — the
+   * optimiser — cannot see a 'cancel'), start a fresh one, reject the pending jobs with
+   * {kind: 'Cancelled'}. The client stays usable (its next request goes to the fresh worker).
+   */
+  restart() {
+    if (this.dead) return;
+    this.worker.terminate();
+    this.#spawn();
+    const err = new JobError({ kind: 'Cancelled', message: 'cancelled: the calculation worker was stopped and restarted' });
+    for (const job of this.pending.values()) job.reject(err);
+    this.pending.clear();
+  }
+
   /** Wasm linear memory and Simulation (run) counts of the worker: {wasm_memory_bytes, live_jobs, started, freed}. */
   async memory() {
     const msg = await this.request('memory').promise;

@@ -266,6 +266,32 @@ const handlers = {
   },
 };
 
+// ---- optimiser (www/views/studies/optimize.js): job kind 'optimize' ------------------------------
+//   in : {params, request, mode, index, free_report?, points?, max_axial_force_n?}   one pool task
+//        (www/pool.js run(tasks, {kind: 'optimize'})); request = the core's OptimizeRequest
+//        mode 'optimize': optimize(params, request, progress)               → point.result = OptimizeReport
+//        mode 'plan'    : pareto_plan(params, request, free_report, points) → point.result = ParetoStep[]
+//        mode 'point'   : pareto_point(params, request, max_axial_force_n, progress) → point.result = ParetoPoint
+//   out: progress {point: index, evaluations, best, point_fraction, phase: 'search'} after every
+//        evaluation (point_fraction: evaluations / (2 · max_iterations), a rough share for the pool's
+//        bar), one 'point' message {index, point: {result, error}, elapsed_ms} (error: the object the
+//        core threw), then {ok: {index, cancelled: false}}.
+//   One wasm call: a 'cancel' is not seen until it returns. The page cancels by terminating the
+//   worker (www/worker-client.js restart(), the pool's cancel({hard: true})).
+handlers.optimize = (msg, ctx) => {
+  const index = msg.index;
+  const t0 = performance.now();
+  const maxIt = Number(msg.request?.max_iterations) > 0 ? Number(msg.request.max_iterations) : 100;
+  const progress = (evaluations, best) => ctx.progress({ point: index, evaluations, best, point_fraction: Math.min(0.95, evaluations / (2 * maxIt)), phase: 'search' });
+  let env;
+  if (msg.mode === 'plan') env = call(() => wasm.pareto_plan(msg.params, msg.request, msg.free_report, msg.points));
+  else if (msg.mode === 'point') env = call(() => wasm.pareto_point(msg.params, msg.request, msg.max_axial_force_n, progress));
+  else env = call(() => wasm.optimize(msg.params, msg.request, progress));
+  const point = env.error ? { result: null, error: env.error } : { result: env.ok, error: null };
+  ctx.emit('point', { index, point, elapsed_ms: performance.now() - t0 });
+  return { ok: { index, cancelled: false } };
+};
+
 // Yield to the event loop through a MessageChannel: unlike a chain of setTimeout(0) it is not
 // clamped to 4 ms after a few rounds, and queued messages (a cancel) are handled in between.
 const yieldChannel = new MessageChannel();

@@ -21,6 +21,7 @@ import { campbellSpec } from './campbell.js';
 import { waterfallSpec } from './waterfall.js';
 import { WorkerPool, defaultPoolSize, MAX_POOL_SIZE } from '../../pool.js';
 import { MapStudy } from './map.js';
+import { OptimizeStudy } from './optimize.js';
 
 const CHUNK_STEPS = 2000;
 
@@ -103,12 +104,17 @@ export class StudiesView {
     this.mapStudy = new MapStudy({
       root: this.$('#map-study'),
       pool: () => this.#pool(),
-      busy: () => !!this.running,
+      busy: () => !!this.running || !!this.optStudy?.running,
       readInput,
       core,
       loadParams,
       draw,
       onChartError,
+    });
+    // The optimiser (www/views/studies/optimize.js): its searches run on the same pool.
+    this.optStudy = new OptimizeStudy({
+      root: this.$('#opt-study'), pool: () => this.#pool(), busy: () => !!this.running || !!this.mapStudy?.running,
+      readInput, core, loadParams, draw, onChartError, version, describeInputs,
     });
   }
 
@@ -184,6 +190,7 @@ export class StudiesView {
   inputChanged() {
     this.#updateStale();
     this.mapStudy?.refreshStale();
+    this.optStudy?.refreshStale();
   }
 
   #updateStale() {
@@ -225,9 +232,9 @@ export class StudiesView {
   run() {
     if (this.running) return;
     this.errorBox.hidden = true;
-    if (this.mapStudy?.running) {
+    if (this.mapStudy?.running || this.optStudy?.running) {
       this.errorBox.hidden = false;
-      this.errorBox.textContent = 'The design map below is running on the worker pool: wait for it or cancel it first.';
+      this.errorBox.textContent = `The ${this.mapStudy?.running ? 'design map' : 'optimiser'} below is running on the worker pool: wait for it or cancel it first.`;
       return;
     }
     const { params, errors } = this.readInput();
@@ -501,6 +508,7 @@ export class StudiesView {
 
   drawVisible() {
     this.mapStudy?.drawVisible();
+    this.optStudy?.drawVisible();
     if (this.root.hidden || this.body.hidden) return;
     try {
       drawCharts(this.plots.filter((v) => v.data && !v.current));
