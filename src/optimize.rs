@@ -640,7 +640,7 @@ pub fn pareto_axial(
     free: &OptimizeReport,
     points: usize,
 ) -> Result<Vec<ParetoPoint>, GearError> {
-    pareto_plan(base, req, &ParetoFree::of(free), points)?
+    pareto_plan(base, req, &ParetoFree::of(free), points, None)?
         .into_iter()
         .map(|step| match step.point {
             Some(p) => Ok(p),
@@ -682,12 +682,14 @@ pub struct ParetoStep {
 
 /// The `points` axial bounds of [`pareto_axial`] (2…50), the first one evaluated when the box has a
 /// feasible corner or centre: every other point is one independent search ([`pareto_point`]), so
-/// they can run in any order, in parallel.
+/// they can run in any order, in parallel. `progress(designs evaluated, least |F_ax| so far)` after
+/// each of the 2^n + 1 corners and centre (a worker's sign of life: up to 257 dynamic runs).
 pub fn pareto_plan(
     base: &ReducerParams,
     req: &OptimizeRequest,
     free: &ParetoFree,
     points: usize,
+    progress: Progress,
 ) -> Result<Vec<ParetoStep>, GearError> {
     check_range(
         "--pareto",
@@ -738,14 +740,16 @@ pub fn pareto_plan(
                 Err(_) => ok = false,
             }
         }
-        if !ok {
-            continue;
-        }
-        if let Ok(e) = evaluate(p, req.objective, &unbounded) {
-            if e.violation == 0.0 && e.intermediate_shaft_axial_n.abs() < lo {
-                lo = e.intermediate_shaft_axial_n.abs();
-                lo_x = Some((x, e));
+        if ok {
+            if let Ok(e) = evaluate(p, req.objective, &unbounded) {
+                if e.violation == 0.0 && e.intermediate_shaft_axial_n.abs() < lo {
+                    lo = e.intermediate_shaft_axial_n.abs();
+                    lo_x = Some((x, e));
+                }
             }
+        }
+        if let Some(progress) = progress {
+            progress(c + 1, lo);
         }
     }
     let reference = free.reference_objective;

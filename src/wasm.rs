@@ -1121,13 +1121,17 @@ struct FreeMeasures {
 /// `optimize` report of `request` without its `constraints.max_axial_force_n`. Each step whose
 /// `point` is null is one `pareto_point(params, request, step.max_axial_force_n)`, independent of
 /// the others (a pool of workers may run them in any order); in step order they are the CLI's
-/// `pareto[]`.
+/// `pareto[]`. `on_progress(designs, least_axial_n)` after each of the 2^n + 1 designs evaluated.
 #[wasm_bindgen(unchecked_return_type = "ParetoStep[]")]
 pub fn pareto_plan(
     #[wasm_bindgen(unchecked_param_type = "ReducerParams")] params: JsValue,
     #[wasm_bindgen(unchecked_param_type = "OptimizeRequest")] request: JsValue,
     #[wasm_bindgen(unchecked_param_type = "OptimizeReport")] free_report: JsValue,
     points: f64,
+    #[wasm_bindgen(
+        unchecked_optional_param_type = "(designs: number, least_axial_n: number) => void"
+    )]
+    on_progress: Option<js_sys::Function>,
 ) -> Result<JsValue, JsValue> {
     let r = optimize_input(&params, &request).and_then(|(p, req)| {
         let text = json_text(&free_report, "free_report")?;
@@ -1147,6 +1151,7 @@ pub fn pareto_plan(
                 unit: String::new(),
             });
         }
+        let progress = on_progress.as_ref().map(js_progress);
         crate::optimize::pareto_plan(
             &p,
             &req,
@@ -1155,6 +1160,7 @@ pub fn pareto_plan(
                 optimum_axial_n: free.optimum.measures.map(|m| m.intermediate_shaft_axial_n),
             },
             points as usize,
+            progress.as_ref().map(|f| f as &dyn Fn(usize, f64)),
         )
     });
     optimize_js(r)

@@ -270,7 +270,8 @@ const handlers = {
 //   in : {params, request, mode, index, free_report?, points?, max_axial_force_n?}   one pool task
 //        (www/pool.js run(tasks, {kind: 'optimize'})); request = the core's OptimizeRequest
 //        mode 'optimize': optimize(params, request, progress)               → point.result = OptimizeReport
-//        mode 'plan'    : pareto_plan(params, request, free_report, points) → point.result = ParetoStep[]
+//        mode 'plan'    : pareto_plan(params, request, free_report, points, progress) → point.result = ParetoStep[]
+//                         (progress {point, designs, least_axial_n, phase: 'plan'} per corner evaluated)
 //        mode 'point'   : pareto_point(params, request, max_axial_force_n, progress) → point.result = ParetoPoint
 //   out: progress {point: index, evaluations, best, point_fraction, phase: 'search'} after every
 //        evaluation (point_fraction: evaluations / (2 · max_iterations), a rough share for the pool's
@@ -284,7 +285,8 @@ handlers.optimize = (msg, ctx) => {
   const maxIt = Number(msg.request?.max_iterations) > 0 ? Number(msg.request.max_iterations) : 100;
   const progress = (evaluations, best) => ctx.progress({ point: index, evaluations, best, point_fraction: Math.min(0.95, evaluations / (2 * maxIt)), phase: 'search' });
   let env;
-  if (msg.mode === 'plan') env = call(() => wasm.pareto_plan(msg.params, msg.request, msg.free_report, msg.points));
+  // plan: a progress message per corner evaluated (2^n + 1 dynamic runs), so the client's watchdog sees the worker alive
+  if (msg.mode === 'plan') env = call(() => wasm.pareto_plan(msg.params, msg.request, msg.free_report, msg.points, (n, least) => ctx.progress({ point: index, designs: n, least_axial_n: least, point_fraction: 0, phase: 'plan' })));
   else if (msg.mode === 'point') env = call(() => wasm.pareto_point(msg.params, msg.request, msg.max_axial_force_n, progress));
   else env = call(() => wasm.optimize(msg.params, msg.request, progress));
   const point = env.error ? { result: null, error: env.error } : { result: env.ok, error: null };

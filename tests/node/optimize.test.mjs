@@ -91,8 +91,13 @@ test('optimize: the CLI report within 1e-12, the same evaluations; progress once
 test('pareto_plan + pareto_point in any order = the CLI pareto[] within 1e-12', () => {
   const p = wasm.preset('ev-reducer');
   const free = wasm.optimize(p, request);
-  const plan = wasm.pareto_plan(p, request, free, 3);
+  const corners = [];
+  const plan = wasm.pareto_plan(p, request, free, 3, (n, least) => corners.push([n, least]));
   assert.equal(plan.length, 3);
+  // progress: the 2² corners and the centre, the least |F_ax| so far falling to the plan's first bound
+  assert.deepEqual(corners.map(([n]) => n), [1, 2, 3, 4, 5]);
+  assert.ok(corners.every(([, a], i) => i === 0 || a <= corners[i - 1][1]));
+  assert.equal(corners.at(-1)[1], plan[0].max_axial_force_n);
   assert.ok(plan[0].point, 'the least-|F_ax| corner is evaluated in the plan');
   assert.ok(plan.slice(1).every((s) => s.point === null));
   const front = plan.map((s) => s.point);

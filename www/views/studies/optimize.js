@@ -351,6 +351,10 @@ export class OptimizeStudy {
         if (this.running?.res !== res || this.running.cancelling) return;
         const d = p.running[0]?.detail;
         if (!d) return;
+        if (d.phase === 'plan') {
+          this.#bar(p.fraction, `${what}: ${d.designs} of ${2 ** task.request.bounds.length + 1} designs evaluated`);
+          return;
+        }
         if (task.mode === 'optimize' && what === 'Search') res.history.push(d.best);
         this.#bar(p.fraction, `${what}: ${d.evaluations} evaluation${d.evaluations === 1 ? '' : 's'} · best J so far ${formatSig(d.best, 5)}`);
         this.root.dataset.evaluations = String(d.evaluations);
