@@ -123,9 +123,13 @@ test('optimiser: Cancel terminates the workers; the next run completes', async (
   await setUp(page, { iters: '200', pareto: false });
   await page.click('#opt-run');
   await page.waitForFunction(() => Number(document.querySelector('#opt-study').dataset.evaluations) >= 2, null, { timeout: 60_000 });
+  // while it runs the pool's watchdog allows 10 min of silence (the minimum-τ grid posts nothing)
+  const timeouts = () => page.evaluate(() => document.querySelector('#opt-study').optStudy.getPool().workers.map((w) => w.timeoutMs));
+  assert.deepEqual(await timeouts(), [600_000, 600_000]);
   await page.click('#opt-cancel');
   await waitEnd(page);
   assert.equal(await state(page), 'cancelled');
+  assert.deepEqual(await timeouts(), [60_000, 60_000], 'restored after the run');
   assert.match(await page.textContent('#opt-progress .ptext'), /^Cancelled after/);
   // the page still works: a short run on the restarted workers completes, and the pool still runs a map
   await page.fill('#opt-iters', '2');

@@ -61,6 +61,14 @@ const OBJECTIVES = {
   rms_fn: { label: 'RMS F_n', unit: 'N', f: 1 },
 };
 
+/**
+ * The pool's workers wait this long for a message while the optimiser runs (default 60 s): a search
+ * is one wasm call and posts nothing while its minimum-τ grid runs — with an axial-force constraint
+ * each grid candidate in τ order is a dynamic run until one is feasible (25 s native for β₁ × β₂ ∈
+ * [9°, 24°]², |F_ax| ≤ 2500 N; wasm is slower), which a 60 s watchdog would take for a hang.
+ */
+export const OPTIMIZE_TIMEOUT_MS = 600_000;
+
 const TERMINATION = {
   converged: 'converged (the simplex values agree within the tolerance)',
   max_iterations: 'stopped at the iteration limit',
@@ -278,6 +286,9 @@ export class OptimizeStudy {
     };
     this.slot.set(res);
     const pool = this.getPool();
+    const timeouts = pool.workers.map((w) => [w, w.timeoutMs]);
+    for (const [w, ms] of timeouts) w.timeoutMs = Math.max(ms, OPTIMIZE_TIMEOUT_MS);
+    res.restoreTimeouts = () => timeouts.forEach(([w, ms]) => { w.timeoutMs = ms; });
     this.running = { res, cancelling: false, pool };
     this.root.dataset.state = 'running';
     this.$('#opt-run').disabled = true;
@@ -380,6 +391,7 @@ export class OptimizeStudy {
 
   #end(res, state, t0) {
     this.running = null;
+    res.restoreTimeouts?.();
     res.cancelled = state === 'cancelled';
     res.elapsed_ms = performance.now() - t0;
     this.$('#opt-run').disabled = false;
