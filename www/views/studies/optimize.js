@@ -65,7 +65,8 @@ const OBJECTIVES = {
  * The pool's workers wait this long for a message while the optimiser runs (default 60 s): a search
  * is one wasm call and posts nothing while its minimum-τ grid runs — with an axial-force constraint
  * each grid candidate in τ order is a dynamic run until one is feasible (25 s native for β₁ × β₂ ∈
- * [9°, 24°]², |F_ax| ≤ 2500 N; wasm is slower), which a 60 s watchdog would take for a hang.
+ * [9°, 24°]², |F_ax| ≤ 2500 N; 56.6 s silent in wasm in Node on the shared machine), which a 60 s
+ * watchdog would take for a hang.
  */
 export const OPTIMIZE_TIMEOUT_MS = 600_000;
 
