@@ -22,6 +22,7 @@ import { waterfallSpec } from './waterfall.js';
 import { WorkerPool, defaultPoolSize, MAX_POOL_SIZE } from '../../pool.js';
 import { MapStudy } from './map.js';
 import { MonteCarloStudy } from './montecarlo.js';
+import { OptimizeStudy } from './optimize.js';
 
 const CHUNK_STEPS = 2000;
 
@@ -104,7 +105,7 @@ export class StudiesView {
     this.mapStudy = new MapStudy({
       root: this.$('#map-study'),
       pool: () => this.#pool(),
-      busy: () => !!this.running || !!this.mcStudy?.running,
+      busy: () => !!this.running || !!this.mcStudy?.running || !!this.optStudy?.running,
       readInput,
       core,
       loadParams,
@@ -114,13 +115,18 @@ export class StudiesView {
     this.mcStudy = new MonteCarloStudy({
       root: this.$('#mc-study'),
       pool: () => this.#pool(),
-      busy: () => !!this.running || !!this.mapStudy?.running,
+      busy: () => !!this.running || !!this.mapStudy?.running || !!this.optStudy?.running,
       readInput,
       core,
       version,
       draw,
       onChartError,
       describeInputs,
+    });
+    // The optimiser (www/views/studies/optimize.js): its searches run on the same pool.
+    this.optStudy = new OptimizeStudy({
+      root: this.$('#opt-study'), pool: () => this.#pool(), busy: () => !!this.running || !!this.mapStudy?.running || !!this.mcStudy?.running,
+      readInput, core, loadParams, draw, onChartError, version, describeInputs,
     });
   }
 
@@ -197,6 +203,7 @@ export class StudiesView {
     this.#updateStale();
     this.mapStudy?.refreshStale();
     this.mcStudy?.refreshStale();
+    this.optStudy?.refreshStale();
   }
 
   #updateStale() {
@@ -238,9 +245,10 @@ export class StudiesView {
   run() {
     if (this.running) return;
     this.errorBox.hidden = true;
-    if (this.mapStudy?.running || this.mcStudy?.running) {
+    if (this.mapStudy?.running || this.mcStudy?.running || this.optStudy?.running) {
       this.errorBox.hidden = false;
-      this.errorBox.textContent = 'A study below (the design map or the Monte Carlo) is running on the worker pool: wait for it or cancel it first.';
+      const which = this.mapStudy?.running ? 'design map' : this.mcStudy?.running ? 'Monte Carlo' : 'optimiser';
+      this.errorBox.textContent = `The ${which} below is running on the worker pool: wait for it or cancel it first.`;
       return;
     }
     const { params, errors } = this.readInput();
@@ -515,6 +523,7 @@ export class StudiesView {
   drawVisible() {
     this.mapStudy?.drawVisible();
     this.mcStudy?.drawVisible();
+    this.optStudy?.drawVisible();
     if (this.root.hidden || this.body.hidden) return;
     try {
       drawCharts(this.plots.filter((v) => v.data && !v.current));
