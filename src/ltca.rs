@@ -429,6 +429,109 @@ impl StageContact {
         }
     }
 
+    /// [`solve_approach`] of [`Self::points_from`]`(pp, mesh_period)` with the same bits, merging
+    /// the pair runs only as far as the solve reads them (the points in contact, the next one and
+    /// the points of equal separation after it): when that prefix is strictly ordered by
+    /// [`point_order`], every later point has a larger separation, so the prefix is that of the
+    /// sorted points. Otherwise (rounding made two separations of a run equal, or more than 8 runs)
+    /// it solves on `scratch` = `points_from`.
+    pub fn solve_from(
+        &self,
+        pp: &PhasePoints,
+        mesh_period: i64,
+        load_n: f64,
+        scratch: &mut Vec<ContactPoint>,
+    ) -> Option<Approach> {
+        let full = |scratch: &mut Vec<ContactPoint>| {
+            self.points_from(pp, mesh_period, scratch);
+            solve_approach(scratch, load_n)
+        };
+        let Some(mut merge) = Merge::new(self, pp, mesh_period) else {
+            return full(scratch);
+        };
+        let (mut k_sum, mut ke_sum) = (0.0, 0.0);
+        let mut cur = merge.next()?;
+        for m in 0.. {
+            k_sum += cur.stiffness_n_per_m;
+            ke_sum += cur.stiffness_n_per_m * cur.separation_m;
+            let next = merge.next();
+            if let Some(n) = &next {
+                if !point_order(&cur, n).is_lt() {
+                    return full(scratch);
+                }
+            }
+            if k_sum > 0.0 {
+                let delta = (load_n + ke_sum) / k_sum;
+                let closed = match &next {
+                    Some(n) => delta < n.separation_m,
+                    None => true,
+                };
+                if closed {
+                    // the points of the next one's separation must be in order too
+                    if let Some(mut last) = next {
+                        while let Some(z) = merge.next() {
+                            if !point_order(&last, &z).is_lt() {
+                                return full(scratch);
+                            }
+                            if z.separation_m != last.separation_m {
+                                break;
+                            }
+                            last = z;
+                        }
+                    }
+                    return delta.is_finite().then_some(Approach {
+                        approach_m: delta,
+                        tangent_stiffness_n_per_m: k_sum,
+                        points_in_contact: m + 1,
+                    });
+                }
+            }
+            cur = next?;
+        }
+        None
+    }
+
+    /// The smallest and largest separation of [`Self::points_from`]`(pp, mesh_period)` with the
+    /// same bits, without the points: each pair's run is sorted and a constant shift keeps its first
+    /// and last separation extreme (rounding is monotone), so they are the shifted extremes of the
+    /// runs, ordered as `point_order` orders them (`total_cmp`); (∞, −∞) without points.
+    pub fn separation_bounds(&self, pp: &PhasePoints, mesh_period: i64) -> (f64, f64) {
+        let global = mesh_period as f64 + pp.phase;
+        let runout = self.cos_bb
+            * (self.pinion.runout_m * (2.0 * PI * global / f64::from(self.z1)).sin()
+                + self.wheel.runout_m * (2.0 * PI * global / f64::from(self.z2)).sin());
+        let errors = self.has_errors();
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for &(pair, a, b) in &pp.groups {
+            if a == b {
+                continue;
+            }
+            let p = if errors {
+                self.pitch_separation_m(mesh_period - pair)
+            } else {
+                0.0
+            };
+            let shift = |e: f64| {
+                let mut e = e + runout;
+                if errors {
+                    e += p;
+                }
+                e
+            };
+            let (first, last) = (
+                shift(pp.points[a].separation_m),
+                shift(pp.points[b - 1].separation_m),
+            );
+            if first.total_cmp(&lo).is_lt() {
+                lo = first;
+            }
+            if last.total_cmp(&hi).is_gt() {
+                hi = last;
+            }
+        }
+        (lo, hi)
+    }
+
     /// Roll lengths of pinion and wheel at path position u [m].
     fn rolls_m(&self, u: f64) -> (f64, f64) {
         (
@@ -496,6 +599,21 @@ impl StageContact {
         for c in 0..mesh_periods {
             for i in 0..positions_per_mesh {
                 let phase = i as f64 / positions_per_mesh as f64;
+                if let (Some(pp), [f], [cv], false) =
+                    (cache.get(i), loads_n, curves.as_mut_slice(), with_detail)
+                {
+                    // one load, no detail: only the points the solve reads are merged
+                    let a = self.solve_from(pp, c as i64, *f, &mut pts).ok_or_else(|| {
+                        GearError::NoContact {
+                            name: path.to_string(),
+                            phase: c as f64 + phase,
+                            load_n: *f,
+                        }
+                    })?;
+                    cv.ste_m.push(a.approach_m);
+                    cv.k_n_per_m.push(a.tangent_stiffness_n_per_m);
+                    continue;
+                }
                 match cache.get(i) {
                     Some(pp) => self.points_from(pp, c as i64, &mut pts),
                     None => self.points_at(c as i64, phase, &mut pts),
@@ -557,6 +675,100 @@ pub fn point_order(a: &ContactPoint, b: &ContactPoint) -> std::cmp::Ordering {
         .then(a.u.total_cmp(&b.u))
 }
 
+/// The k-way merge of [`StageContact::points_from`], one point at a time.
+struct Merge<'a> {
+    pp: &'a PhasePoints,
+    k: usize,
+    runout: f64,
+    errors: bool,
+    pitch: [f64; Merge::MAX_GROUPS],
+    head: [usize; Merge::MAX_GROUPS],
+    end: [usize; Merge::MAX_GROUPS],
+    /// Each run's shifted head separation (∞ when the run is done).
+    cur: [f64; Merge::MAX_GROUPS],
+    left: usize,
+}
+
+impl<'a> Merge<'a> {
+    const MAX_GROUPS: usize = 8;
+
+    /// The merge of `pp`'s runs at `mesh_period` (`None` with more than 8 runs).
+    fn new(c: &StageContact, pp: &'a PhasePoints, mesh_period: i64) -> Option<Self> {
+        let k = pp.groups.len();
+        if k > Self::MAX_GROUPS {
+            return None;
+        }
+        let global = mesh_period as f64 + pp.phase;
+        let runout = c.cos_bb
+            * (c.pinion.runout_m * (2.0 * PI * global / f64::from(c.z1)).sin()
+                + c.wheel.runout_m * (2.0 * PI * global / f64::from(c.z2)).sin());
+        let mut m = Self {
+            pp,
+            k,
+            runout,
+            errors: c.has_errors(),
+            pitch: [0.0; Self::MAX_GROUPS],
+            head: [0; Self::MAX_GROUPS],
+            end: [0; Self::MAX_GROUPS],
+            cur: [f64::INFINITY; Self::MAX_GROUPS],
+            left: 0,
+        };
+        for (g, &(pair, a, b)) in pp.groups.iter().enumerate() {
+            if m.errors {
+                m.pitch[g] = c.pitch_separation_m(mesh_period - pair);
+            }
+            (m.head[g], m.end[g]) = (a, b);
+            if a < b {
+                m.cur[g] = m.sep(g, a);
+            }
+            m.left += b - a;
+        }
+        Some(m)
+    }
+
+    /// Separation of point `idx` of run `g`, shifted as `points_from` shifts it.
+    #[inline]
+    fn sep(&self, g: usize, idx: usize) -> f64 {
+        let mut e = self.pp.points[idx].separation_m + self.runout;
+        if self.errors {
+            e += self.pitch[g];
+        }
+        e
+    }
+
+    /// The next point in `points_from`'s merge order.
+    #[inline]
+    fn next(&mut self) -> Option<ContactPoint> {
+        if self.left == 0 {
+            return None;
+        }
+        self.left -= 1;
+        let (head, end, cur) = (&self.head, &self.end, &self.cur);
+        let mut b = 0;
+        for g in 1..self.k {
+            let lt = cur[g] < cur[b]
+                || (cur[g] == cur[b] && head[g] < end[g] && {
+                    let (x, y) = (&self.pp.points[head[g]], &self.pp.points[head[b]]);
+                    x.strip.cmp(&y.strip).then(x.u.total_cmp(&y.u)).is_lt()
+                });
+            if lt {
+                b = g;
+            }
+        }
+        let q = ContactPoint {
+            separation_m: self.cur[b],
+            ..self.pp.points[self.head[b]]
+        };
+        self.head[b] += 1;
+        self.cur[b] = if self.head[b] < self.end[b] {
+            self.sep(b, self.head[b])
+        } else {
+            f64::INFINITY
+        };
+        Some(q)
+    }
+}
+
 /// The period-independent contact points of one phase ([`StageContact::phase_points`]).
 #[derive(Debug, Clone)]
 pub struct PhasePoints {
@@ -565,6 +777,17 @@ pub struct PhasePoints {
     /// (pair offset, start, end) into `points`.
     groups: Vec<(i64, usize, usize)>,
     points: Vec<ContactPoint>,
+}
+
+impl PhasePoints {
+    /// Number of points (the same at this phase of every mesh period).
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
 }
 
 /// Fill the cells the position sampling cannot reach: a strip's points sit at path positions
@@ -1145,6 +1368,64 @@ mod tests {
                 }
                 assert!(ties > 0, "the case has equal separations");
             }
+        }
+    }
+
+    /// [`StageContact::solve_from`] (merging only what the solve reads) is [`solve_approach`] of
+    /// the fully merged points bit for bit, and [`StageContact::separation_bounds`] their first and
+    /// last separation, at every position of the hunting period of the cases of
+    /// `cached_points_are_points_at_bit_for_bit` (with ties), at no load, the preset's loads and a
+    /// load that closes every point.
+    #[test]
+    fn lazy_solve_is_the_solve_of_the_merged_points() {
+        let mut p = crate::presets::ev_reducer();
+        for s in &mut p.stages {
+            let z1 = s.pinion.z as usize;
+            s.pinion.flank.pitch_deviations_m =
+                (0..z1).map(|k| 3e-6 * ((k * 7 % 5) as f64 - 2.0)).collect();
+            s.wheel.flank.runout_m = 5e-6;
+            s.wheel.flank.lead_crowning_m = 4e-6;
+            s.pinion.flank.tip_relief_m = 6e-6;
+            s.pinion.flank.tip_relief_length_m = 1.0e-3;
+        }
+        let d = Design::new(p).unwrap();
+        for st in 0..2 {
+            let c = StageContact::new(
+                &d.geometry()[st],
+                d.stage(st),
+                d.material(),
+                &d.params().tvms,
+                40,
+            );
+            let per = 8;
+            let cache: Vec<PhasePoints> = (0..per)
+                .map(|i| c.phase_points(i as f64 / per as f64))
+                .collect();
+            let (mut a, mut scratch) = (Vec::new(), Vec::new());
+            let f_n = c.normal_load_n(100.0 * [1.0, 37.0 / 17.0][st]);
+            let (mut partial, mut solves) = (0, 0);
+            for period in 0..c.hunting_mesh_periods() as i64 {
+                for pp in &cache {
+                    c.points_from(pp, period, &mut a);
+                    let ends = (a[0].separation_m, a[a.len() - 1].separation_m);
+                    assert_eq!(c.separation_bounds(pp, period), ends);
+                    for f in [0.0, 0.1 * f_n, f_n, 1e9] {
+                        let want = solve_approach(&a, f).unwrap();
+                        let got = c.solve_from(pp, period, f, &mut scratch).unwrap();
+                        assert_eq!(got.approach_m.to_bits(), want.approach_m.to_bits());
+                        assert_eq!(
+                            got.tangent_stiffness_n_per_m.to_bits(),
+                            want.tangent_stiffness_n_per_m.to_bits()
+                        );
+                        assert_eq!(got.points_in_contact, want.points_in_contact);
+                        solves += 1;
+                        partial += usize::from(want.points_in_contact < a.len());
+                    }
+                }
+            }
+            // at no load and 0.1 F_n the solves stop before the last point (the saving; measured:
+            // half of the solves), at F_n and 1e9 N every point is in contact
+            assert!(partial >= solves / 2, "{partial} of {solves}");
         }
     }
 
