@@ -18,6 +18,7 @@ use crate::geometry::StageGeometry;
 use crate::ltca::{ContactPoint, PhasePoints, StageContact};
 use crate::params::{Material, StageParams};
 use crate::stiffness::TvmsOptions;
+use std::sync::{Arc, OnceLock};
 
 /// Mesh positions per mesh period over the hunting period (pitch deviations or runout set).
 pub const HUNTING_POSITIONS_PER_MESH: usize = 32;
@@ -25,12 +26,35 @@ pub const HUNTING_POSITIONS_PER_MESH: usize = 32;
 pub const MAX_MAP_POINTS: usize = 4_000_000;
 
 /// F(φ, δ) of one flank pair of one stage.
-#[derive(Debug, Clone, PartialEq)]
+///
+/// Over the hunting period the positions are tabulated lazily, one mesh period (a chunk of
+/// [`HUNTING_POSITIONS_PER_MESH`] positions) at a time on its first look-up: a dynamic run reaches
+/// only the mesh periods of its transient and window (tens of the hundreds of a hunting period),
+/// and each position's entries depend on that position alone, so a lazily built chunk holds the
+/// same bits as the eager build (test `lazy_map_is_the_eager_map`). The separation range over the
+/// whole map is computed up front from each pair run's first and last separation (rounding is
+/// monotone, so the shifted run's extremes are the shifted extremes).
+#[derive(Debug, Clone)]
 pub struct ContactForceMap {
     /// Mesh periods the map covers (1, or the hunting period lcm(z₁, z₂)).
     pub mesh_periods: usize,
     /// Positions per mesh period.
     pub positions_per_mesh: usize,
+    /// Every position (one chunk, built up front) or, lazily, chunk c = mesh period c.
+    chunks: Vec<OnceLock<Table>>,
+    /// What a lazy chunk is built from (`None`: every chunk is built).
+    source: Option<Arc<LazySource>>,
+    /// Positions tabulated (over all chunks).
+    total: usize,
+    /// Smallest and largest separation over the map [m].
+    pub separation_range_m: (f64, f64),
+    /// `positions()` as f64 (set when the map is complete).
+    positions_f64: f64,
+}
+
+/// The tabulated positions of one chunk.
+#[derive(Debug, Clone, Default)]
+struct Table {
     /// Position p's points are `start[p]..start[p + 1]`.
     start: Vec<u32>,
     /// Per point, sorted by separation: e_i and the cumulative sums after it (one entry, one cache
@@ -41,10 +65,24 @@ pub struct ContactForceMap {
     /// Bucket index (module docs): position p's buckets 0..=B are `bucket_lo[s.bucket0..=s.bucket0 + B]`,
     /// each the index in `sep` of the first separation in that bucket or above.
     bucket_lo: Vec<u32>,
-    /// Smallest and largest separation over the map [m].
-    pub separation_range_m: (f64, f64),
-    /// `positions()` as f64 (set when the map is complete).
-    positions_f64: f64,
+}
+
+/// The table of a chunk not built (never looked up: an eager map's one chunk is always set).
+static EMPTY: Table = Table {
+    start: Vec::new(),
+    entries: Vec::new(),
+    summary: Vec::new(),
+    bucket_lo: Vec::new(),
+};
+
+/// The period-independent inputs of a lazily built map.
+#[derive(Debug)]
+struct LazySource {
+    contact: StageContact,
+    /// Per phase i of a mesh period: the points' period-independent part.
+    phases: Vec<PhasePoints>,
+    /// Per phase i: the linear model's k(φ_i) [N/m].
+    k_lin: Vec<f64>,
 }
 
 /// One point of the map (points with equal separations share one).
@@ -83,10 +121,10 @@ fn bucket(s: &Summary, x: f64) -> usize {
     (((x - s.min_sep) * s.bucket_scale) as usize).min(s.buckets as usize - 1)
 }
 
-/// Force and tangent stiffness at one position.
+/// Force and tangent stiffness at position `p` of a table.
 #[inline]
-fn at_position(map: &ContactForceMap, p: usize, delta: f64) -> (f64, f64) {
-    let s = &map.summary[p];
+fn at_table(t: &Table, p: usize, delta: f64) -> (f64, f64) {
+    let s = &t.summary[p];
     if delta <= s.min_sep {
         return (0.0, 0.0);
     }
@@ -94,147 +132,80 @@ fn at_position(map: &ContactForceMap, p: usize, delta: f64) -> (f64, f64) {
         return (s.k_total * delta - s.q_total, s.k_total);
     }
     let bi = s.bucket0 as usize + bucket(s, delta);
-    let (lo, hi) = (map.bucket_lo[bi] as usize, map.bucket_lo[bi + 1] as usize);
+    let (lo, hi) = (t.bucket_lo[bi] as usize, t.bucket_lo[bi + 1] as usize);
     // separations below bucket b(δ) are < δ, above it > δ: count δ's bucket only
-    let m = lo + map.entries[lo..hi].partition_point(|e| e.sep < delta);
+    let m = lo + t.entries[lo..hi].partition_point(|e| e.sep < delta);
     // m ≥ start + 1 because delta > min_sep = sep[start] (the max: a NaN δ stays in range)
-    let e = &map.entries[m.max(s.start as usize + 1) - 1];
+    let e = &t.entries[m.max(s.start as usize + 1) - 1];
     (e.k_cum * delta - e.q_cum, e.k_cum)
 }
 
-impl ContactForceMap {
-    /// Tabulate the map of stage `g`/`s` with `tvms`'s pair-stiffness table and `tvms.slices`
-    /// points across the face. Without pitch deviations and runout the positions are the samples of
-    /// the linear model's `curve` and each position's point stiffnesses are scaled so that their sum
-    /// is the curve's sample: unmodified flanks give F = k(φ) δ⁺ exactly.
-    pub fn new(
-        g: &StageGeometry,
-        s: &StageParams,
-        m: &Material,
-        tvms: &TvmsOptions,
-        curve: &MeshStiffnessCurve,
-        path: &str,
-    ) -> Result<Self, GearError> {
-        let points = tvms.slices.max(1);
-        // Unmodified flanks, no misalignment: every e_i = 0, so F = (Σ k_i) δ⁺ and one entry per
-        // position holds the map exactly (no point generation).
-        let unmodified =
-            s.pinion.flank.is_zero() && s.wheel.flank.is_zero() && s.misalignment_m == 0.0;
-        let c = (!unmodified).then(|| StageContact::new(g, s, m, tvms, points));
-        let periods = c.as_ref().map_or(1, StageContact::hunting_mesh_periods);
-        let per_mesh = if periods == 1 {
-            curve.len().max(1)
+/// Force and tangent stiffness at position `p` of the map.
+#[inline]
+fn at_position(map: &ContactForceMap, p: usize, delta: f64) -> (f64, f64) {
+    let (t, i) = map.table_of(p);
+    at_table(t, i, delta)
+}
+
+impl Table {
+    fn with_capacity(positions: usize, points: usize) -> Self {
+        let mut t = Self {
+            start: Vec::with_capacity(positions + 1),
+            entries: Vec::with_capacity(points),
+            summary: Vec::with_capacity(positions),
+            bucket_lo: Vec::with_capacity(points + positions),
+        };
+        t.start.push(0);
+        t
+    }
+
+    /// Append one position from its sorted points `pts`, scaled so that their stiffnesses sum to
+    /// `k_lin` (when both are positive); returns its smallest and largest separation.
+    fn push_position(&mut self, pts: &[ContactPoint], k_lin: f64) -> (f64, f64) {
+        let k_sum: f64 = pts.iter().map(|q| q.stiffness_n_per_m).sum();
+        let scale = if k_sum > 0.0 && k_lin > 0.0 {
+            k_lin / k_sum
         } else {
-            HUNTING_POSITIONS_PER_MESH
+            1.0
         };
-        let total = per_mesh * periods;
-        let mut map = Self {
-            mesh_periods: periods,
-            positions_per_mesh: per_mesh,
-            start: Vec::with_capacity(total + 1),
-            entries: Vec::new(),
-            summary: Vec::with_capacity(total),
-            bucket_lo: Vec::new(),
-            separation_range_m: (f64::INFINITY, f64::NEG_INFINITY),
-            positions_f64: total as f64,
-        };
-        let mut pts: Vec<ContactPoint> = Vec::new();
-        // over the hunting period the period-independent part of the points is built once per phase
-        let cache: Vec<PhasePoints> = match &c {
-            Some(c) if periods > 1 => (0..per_mesh)
-                .map(|i| c.phase_points(i as f64 / per_mesh as f64))
-                .collect(),
-            _ => Vec::new(),
-        };
-        map.start.push(0);
-        for p in 0..total {
-            let (period, i) = (p / per_mesh, p % per_mesh);
-            let phase = i as f64 / per_mesh as f64;
-            if let Some(c) = &c {
-                match cache.get(i) {
-                    Some(pp) => c.points_from(pp, period as i64, &mut pts),
-                    None => c.points_at(period as i64, phase, &mut pts),
-                }
-            } else {
-                pts.clear();
-                pts.push(ContactPoint {
-                    separation_m: 0.0,
-                    stiffness_n_per_m: curve.at_phase(phase),
-                    strip: 0,
-                    u: 0.0,
-                });
-            }
-            let k_sum: f64 = pts.iter().map(|q| q.stiffness_n_per_m).sum();
-            let k_lin = curve.at_phase(phase);
-            let scale = if k_sum > 0.0 && k_lin > 0.0 {
-                k_lin / k_sum
-            } else {
-                1.0
-            };
-            let (mut kc, mut qc) = (0.0, 0.0);
-            if p == 0 {
-                // every position holds about as many points as the first: one allocation
-                let cap = ((pts.len() + 1) * total).min(MAX_MAP_POINTS + pts.len() + 1);
-                map.entries.reserve(cap);
-                map.bucket_lo.reserve(cap + total);
-            }
-            let first = map.entries.len();
-            for q in &pts {
-                let k = q.stiffness_n_per_m * scale;
-                kc += k;
-                qc += k * q.separation_m;
-                // points with equal separations share one entry (same F(δ))
-                if map.entries.len() > first {
-                    if let Some(last) = map.entries.last_mut() {
-                        if last.sep == q.separation_m {
-                            last.k_cum = kc;
-                            last.q_cum = qc;
-                            continue;
-                        }
+        let (mut kc, mut qc) = (0.0, 0.0);
+        let first = self.entries.len();
+        for q in pts {
+            let k = q.stiffness_n_per_m * scale;
+            kc += k;
+            qc += k * q.separation_m;
+            // points with equal separations share one entry (same F(δ))
+            if self.entries.len() > first {
+                if let Some(last) = self.entries.last_mut() {
+                    if last.sep == q.separation_m {
+                        last.k_cum = kc;
+                        last.q_cum = qc;
+                        continue;
                     }
                 }
-                map.entries.push(Entry {
-                    sep: q.separation_m,
-                    k_cum: kc,
-                    q_cum: qc,
-                });
             }
-            let lo = pts.first().map_or(f64::INFINITY, |q| q.separation_m);
-            let hi = pts.last().map_or(f64::NEG_INFINITY, |q| q.separation_m);
-            let summary = map.bucket_index(Summary {
-                min_sep: lo,
-                max_sep: hi,
-                k_total: kc,
-                q_total: qc,
-                bucket_scale: 0.0,
-                start: *map.start.last().unwrap_or(&0),
-                end: map.entries.len() as u32,
-                bucket0: 0,
-                buckets: 1,
+            self.entries.push(Entry {
+                sep: q.separation_m,
+                k_cum: kc,
+                q_cum: qc,
             });
-            map.summary.push(summary);
-            map.separation_range_m.0 = map.separation_range_m.0.min(lo);
-            map.separation_range_m.1 = map.separation_range_m.1.max(hi);
-            map.start.push(map.entries.len() as u32);
-            if map.entries.len() > MAX_MAP_POINTS {
-                return Err(GearError::InvalidParameter {
-                    name: format!("{path}.mesh_model"),
-                    value: (map.entries.len() as f64) * total as f64 / (p + 1) as f64,
-                    min: 0.0,
-                    max: MAX_MAP_POINTS as f64,
-                    range: format!(
-                        "[0, {MAX_MAP_POINTS}] contact points in the force map (the hunting period \
-                         of {periods} mesh periods × {per_mesh} positions holds more; set fewer \
-                         tvms.slices or drop the pitch deviations / runout)"
-                    ),
-                    unit: String::new(),
-                });
-            }
         }
-        if !map.separation_range_m.0.is_finite() {
-            map.separation_range_m = (0.0, 0.0);
-        }
-        Ok(map)
+        let lo = pts.first().map_or(f64::INFINITY, |q| q.separation_m);
+        let hi = pts.last().map_or(f64::NEG_INFINITY, |q| q.separation_m);
+        let summary = self.bucket_index(Summary {
+            min_sep: lo,
+            max_sep: hi,
+            k_total: kc,
+            q_total: qc,
+            bucket_scale: 0.0,
+            start: *self.start.last().unwrap_or(&0),
+            end: self.entries.len() as u32,
+            bucket0: 0,
+            buckets: 1,
+        });
+        self.summary.push(summary);
+        self.start.push(self.entries.len() as u32);
+        (lo, hi)
     }
 
     /// Append position `s`'s bucket index (its separations `sep[s.start..s.end]` are in place) and
@@ -261,12 +232,187 @@ impl ContactForceMap {
         self.bucket_lo.push(b as u32);
         s
     }
+}
+
+impl LazySource {
+    /// The table of mesh period `period`: its positions as the eager build makes them.
+    fn chunk(&self, period: usize) -> Table {
+        let per = self.phases.len();
+        let mut pts = Vec::new();
+        let mut t = Table::default();
+        t.start.push(0);
+        for (pp, &k_lin) in self.phases.iter().zip(&self.k_lin) {
+            self.contact.points_from(pp, period as i64, &mut pts);
+            if t.entries.capacity() == 0 {
+                t = Table::with_capacity(per, (pts.len() + 1) * per);
+            }
+            t.push_position(&pts, k_lin);
+        }
+        t
+    }
+}
+
+impl ContactForceMap {
+    /// Tabulate the map of stage `g`/`s` with `tvms`'s pair-stiffness table and `tvms.slices`
+    /// points across the face. Without pitch deviations and runout the positions are the samples of
+    /// the linear model's `curve` and each position's point stiffnesses are scaled so that their sum
+    /// is the curve's sample: unmodified flanks give F = k(φ) δ⁺ exactly. Over the hunting period
+    /// the positions are tabulated on demand (type docs).
+    pub fn new(
+        g: &StageGeometry,
+        s: &StageParams,
+        m: &Material,
+        tvms: &TvmsOptions,
+        curve: &MeshStiffnessCurve,
+        path: &str,
+    ) -> Result<Self, GearError> {
+        Self::build(g, s, m, tvms, curve, path, true)
+    }
+
+    /// [`Self::new`]; `lazy` = false tabulates every position up front (tests: the same bits).
+    fn build(
+        g: &StageGeometry,
+        s: &StageParams,
+        m: &Material,
+        tvms: &TvmsOptions,
+        curve: &MeshStiffnessCurve,
+        path: &str,
+        lazy: bool,
+    ) -> Result<Self, GearError> {
+        let points = tvms.slices.max(1);
+        // Unmodified flanks, no misalignment: every e_i = 0, so F = (Σ k_i) δ⁺ and one entry per
+        // position holds the map exactly (no point generation).
+        let unmodified =
+            s.pinion.flank.is_zero() && s.wheel.flank.is_zero() && s.misalignment_m == 0.0;
+        let c = (!unmodified).then(|| StageContact::new(g, s, m, tvms, points));
+        let periods = c.as_ref().map_or(1, StageContact::hunting_mesh_periods);
+        let per_mesh = if periods == 1 {
+            curve.len().max(1)
+        } else {
+            HUNTING_POSITIONS_PER_MESH
+        };
+        let total = per_mesh * periods;
+        let mut map = Self {
+            mesh_periods: periods,
+            positions_per_mesh: per_mesh,
+            chunks: Vec::new(),
+            source: None,
+            total,
+            separation_range_m: (f64::INFINITY, f64::NEG_INFINITY),
+            positions_f64: total as f64,
+        };
+        let mut pts: Vec<ContactPoint> = Vec::new();
+        // over the hunting period the period-independent part of the points is built once per phase
+        let cache: Vec<PhasePoints> = match &c {
+            Some(c) if periods > 1 => (0..per_mesh)
+                .map(|i| c.phase_points(i as f64 / per_mesh as f64))
+                .collect(),
+            _ => Vec::new(),
+        };
+        // Lazy when no map of this size can pass MAX_MAP_POINTS (entries ≤ points; the point count
+        // of a phase is the same in every period), else the eager build counts them as it goes.
+        let all_points = periods * cache.iter().map(PhasePoints::len).sum::<usize>();
+        if let Some(c) = c
+            .as_ref()
+            .filter(|_| lazy && periods > 1 && all_points <= MAX_MAP_POINTS)
+        {
+            for period in 0..periods {
+                for pp in &cache {
+                    let (lo, hi) = c.separation_bounds(pp, period as i64);
+                    map.separation_range_m.0 = map.separation_range_m.0.min(lo);
+                    map.separation_range_m.1 = map.separation_range_m.1.max(hi);
+                }
+            }
+            if !map.separation_range_m.0.is_finite() {
+                map.separation_range_m = (0.0, 0.0);
+            }
+            let k_lin = (0..per_mesh)
+                .map(|i| curve.at_phase(i as f64 / per_mesh as f64))
+                .collect();
+            map.chunks = (0..periods).map(|_| OnceLock::new()).collect();
+            map.source = Some(Arc::new(LazySource {
+                contact: c.clone(),
+                phases: cache,
+                k_lin,
+            }));
+            return Ok(map);
+        }
+        let mut table = Table::default();
+        table.start.push(0);
+        for p in 0..total {
+            let (period, i) = (p / per_mesh, p % per_mesh);
+            let phase = i as f64 / per_mesh as f64;
+            if let Some(c) = &c {
+                match cache.get(i) {
+                    Some(pp) => c.points_from(pp, period as i64, &mut pts),
+                    None => c.points_at(period as i64, phase, &mut pts),
+                }
+            } else {
+                pts.clear();
+                pts.push(ContactPoint {
+                    separation_m: 0.0,
+                    stiffness_n_per_m: curve.at_phase(phase),
+                    strip: 0,
+                    u: 0.0,
+                });
+            }
+            if p == 0 {
+                // every position holds about as many points as the first: one allocation
+                let cap = ((pts.len() + 1) * total).min(MAX_MAP_POINTS + pts.len() + 1);
+                table = Table::with_capacity(total, cap);
+            }
+            let (lo, hi) = table.push_position(&pts, curve.at_phase(phase));
+            map.separation_range_m.0 = map.separation_range_m.0.min(lo);
+            map.separation_range_m.1 = map.separation_range_m.1.max(hi);
+            if table.entries.len() > MAX_MAP_POINTS {
+                return Err(GearError::InvalidParameter {
+                    name: format!("{path}.mesh_model"),
+                    value: (table.entries.len() as f64) * total as f64 / (p + 1) as f64,
+                    min: 0.0,
+                    max: MAX_MAP_POINTS as f64,
+                    range: format!(
+                        "[0, {MAX_MAP_POINTS}] contact points in the force map (the hunting period \
+                         of {periods} mesh periods × {per_mesh} positions holds more; set fewer \
+                         tvms.slices or drop the pitch deviations / runout)"
+                    ),
+                    unit: String::new(),
+                });
+            }
+        }
+        if !map.separation_range_m.0.is_finite() {
+            map.separation_range_m = (0.0, 0.0);
+        }
+        map.chunks = vec![OnceLock::from(table)];
+        Ok(map)
+    }
+
+    /// The table holding position `p` and p's index in it (a lazy chunk is built here on its first
+    /// look-up).
+    #[inline]
+    fn table_of(&self, p: usize) -> (&Table, usize) {
+        match &self.source {
+            None => (self.chunks[0].get().unwrap_or(&EMPTY), p),
+            Some(src) => {
+                let (c, i) = (
+                    p / HUNTING_POSITIONS_PER_MESH,
+                    p % HUNTING_POSITIONS_PER_MESH,
+                );
+                (self.chunks[c].get_or_init(|| src.chunk(c)), i)
+            }
+        }
+    }
+
+    /// Mesh periods whose positions are tabulated (all of them for an eager map).
+    pub fn tabulated_mesh_periods(&self) -> usize {
+        match &self.source {
+            None => self.mesh_periods,
+            Some(_) => self.chunks.iter().filter(|c| c.get().is_some()).count(),
+        }
+    }
 
     /// A map without φ dependence: F = k (δ − e)⁺ (tests, closed forms).
     pub fn constant(k_n_per_m: f64, separation_m: f64) -> Self {
-        Self {
-            mesh_periods: 1,
-            positions_per_mesh: 1,
+        let table = Table {
             start: vec![0, 1],
             entries: vec![Entry {
                 sep: separation_m,
@@ -285,6 +431,13 @@ impl ContactForceMap {
                 buckets: 1,
             }],
             bucket_lo: vec![0, 1],
+        };
+        Self {
+            mesh_periods: 1,
+            positions_per_mesh: 1,
+            chunks: vec![OnceLock::from(table)],
+            source: None,
+            total: 1,
             positions_f64: 1.0,
             separation_range_m: (separation_m, separation_m),
         }
@@ -292,7 +445,7 @@ impl ContactForceMap {
 
     /// Positions tabulated.
     pub fn positions(&self) -> usize {
-        self.summary.len()
+        self.total
     }
 
     /// (F, dF/dδ) at mesh phase `phase` (mesh periods, any real) and approach δ [m, N, N/m]:
@@ -348,13 +501,14 @@ impl ContactForceMap {
     /// Potential energy V(φ, δ) = ∫ F dδ = Σ ½ k_i ((δ − e_i)⁺)² at a tabulated position (the
     /// constant map: everywhere) [J].
     pub fn potential_at_position(&self, p: usize, delta: f64) -> f64 {
-        let (a, b) = (self.start[p] as usize, self.start[p + 1] as usize);
+        let (t, p) = self.table_of(p);
+        let (a, b) = (t.start[p] as usize, t.start[p + 1] as usize);
         let mut prev_k = 0.0;
         let mut v = 0.0;
-        for i in a..b {
-            let k = self.entries[i].k_cum - prev_k;
-            prev_k = self.entries[i].k_cum;
-            let d = (delta - self.entries[i].sep).max(0.0);
+        for e in &t.entries[a..b] {
+            let k = e.k_cum - prev_k;
+            prev_k = e.k_cum;
+            let d = (delta - e.sep).max(0.0);
             v += 0.5 * k * d * d;
         }
         v
@@ -362,13 +516,14 @@ impl ContactForceMap {
 
     /// The direct sum Σ k_i (δ − e_i)⁺ at a tabulated position (checks of the cumulative form).
     pub fn direct_sum_at_position(&self, p: usize, delta: f64) -> f64 {
-        let (a, b) = (self.start[p] as usize, self.start[p + 1] as usize);
+        let (t, p) = self.table_of(p);
+        let (a, b) = (t.start[p] as usize, t.start[p + 1] as usize);
         let mut prev_k = 0.0;
         let mut f = 0.0;
-        for i in a..b {
-            let k = self.entries[i].k_cum - prev_k;
-            prev_k = self.entries[i].k_cum;
-            f += k * (delta - self.entries[i].sep).max(0.0);
+        for e in &t.entries[a..b] {
+            let k = e.k_cum - prev_k;
+            prev_k = e.k_cum;
+            f += k * (delta - e.sep).max(0.0);
         }
         f
     }
@@ -447,6 +602,70 @@ mod tests {
         }
     }
 
+    /// Over the hunting period the lazily tabulated map (one mesh period per chunk, built on its
+    /// first look-up) is the eager map bit for bit: F and dF/dδ at every tabulated position and
+    /// half-way between, for approaches across the range, and the separation range from the runs'
+    /// extremes. Pitch deviations, runout, tip relief and crowning on the preset, 30 strips.
+    #[test]
+    fn lazy_map_is_the_eager_map() {
+        let mut p = crate::presets::ev_reducer();
+        p.tvms.slices = 30;
+        for s in &mut p.stages {
+            let z1 = s.pinion.z as usize;
+            s.pinion.flank.pitch_deviations_m =
+                (0..z1).map(|k| 4e-6 * (2.4 * k as f64).sin()).collect();
+            s.pinion.flank.tip_relief_m = 6e-6;
+            s.pinion.flank.tip_relief_length_m = 1.0e-3;
+            s.wheel.flank.runout_m = 7e-6;
+            s.wheel.flank.lead_crowning_m = 4e-6;
+        }
+        let d = Design::new(p).unwrap();
+        let curve = MeshStiffnessCurve::sinusoidal(4e8, 5e7, 64);
+        for s in 0..2 {
+            let args = (&d.geometry()[s], d.stage(s), d.material(), &d.params().tvms);
+            let build = |lazy| {
+                ContactForceMap::build(args.0, args.1, args.2, args.3, &curve, "t", lazy).unwrap()
+            };
+            let (lazy, eager) = (build(true), build(false));
+            // the hunting period lcm(z₁, z₂)
+            let (z1, z2) = (d.stage(s).pinion.z as usize, d.stage(s).wheel.z as usize);
+            let periods = (1..=z2).map(|k| k * z1).find(|n| n % z2 == 0).unwrap();
+            assert_eq!(lazy.mesh_periods, periods);
+            assert_eq!(lazy.positions(), eager.positions());
+            assert_eq!(lazy.positions(), 32 * periods);
+            assert!(lazy.source.is_some() && eager.source.is_none());
+            assert_eq!(lazy.tabulated_mesh_periods(), 0);
+            let (lo, hi) = eager.separation_range_m;
+            assert_eq!(lazy.separation_range_m, (lo, hi));
+            // pitch and runout errors of a few µm spread the separations over µm
+            assert!(hi - lo > 5e-6 && hi - lo < 1e-4, "{lo:e} … {hi:e}");
+            // the first 40 mesh periods (a dynamic run's reach) and the last 3 (the wrap)
+            let reach: Vec<usize> = (0..40).chain(periods - 3..periods).collect();
+            let mut loaded = 0;
+            for &c in &reach {
+                for i in 0..64 {
+                    let phase = c as f64 + i as f64 / 64.0;
+                    for j in 0..=12 {
+                        let delta = lo - 1e-6 + (hi - lo + 2e-6) * j as f64 / 12.0;
+                        let (a, b) = (lazy.force(phase, delta), eager.force(phase, delta));
+                        assert_eq!(
+                            a.0.to_bits(),
+                            b.0.to_bits(),
+                            "stage {s} φ {phase} δ {delta:e}"
+                        );
+                        assert_eq!(a.1.to_bits(), b.1.to_bits());
+                        loaded += usize::from(a.0 > 0.0);
+                    }
+                }
+            }
+            assert!(loaded > 1000);
+            // the periods looked up (the wrap reads period 0, the last phase of period 39 the
+            // first position of period 40) and no others
+            assert_eq!(lazy.tabulated_mesh_periods(), reach.len() + 1);
+            assert_eq!(eager.tabulated_mesh_periods(), periods);
+        }
+    }
+
     /// The bucket index finds the same entry as a binary search over all of a position's
     /// separations: F and dF/dδ bit for bit, at every position, at each separation, just below and
     /// above it, and at 50 approaches across and beyond the range.
@@ -462,6 +681,7 @@ mod tests {
             }
         });
         let search = |map: &ContactForceMap, p: usize, delta: f64| {
+            let (map, p) = map.table_of(p);
             let s = &map.summary[p];
             if delta <= s.min_sep {
                 return (0.0, 0.0);
@@ -478,12 +698,13 @@ mod tests {
             let (lo, hi) = map.separation_range_m;
             let mut checked = 0;
             for p in 0..map.positions() {
-                let (a, b) = (map.start[p] as usize, map.start[p + 1] as usize);
+                let (t, pt) = map.table_of(p);
+                let (a, b) = (t.start[pt] as usize, t.start[pt + 1] as usize);
                 assert!(b - a > 10, "a spread of separations at every position");
                 let mut deltas: Vec<f64> = (0..50)
                     .map(|j| lo - 1e-6 + (hi - lo + 2e-6) * j as f64 / 49.0)
                     .collect();
-                for e in map.entries[a..b].iter().map(|e| e.sep) {
+                for e in t.entries[a..b].iter().map(|e| e.sep) {
                     deltas.extend([e, e - 1e-18, e + 1e-18]);
                 }
                 for d in deltas {
