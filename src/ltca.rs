@@ -265,11 +265,8 @@ impl StageContact {
     pub fn points_at(&self, mesh_period: i64, phase: f64, out: &mut Vec<ContactPoint>) {
         out.clear();
         let global = mesh_period as f64 + phase;
-        // Eccentricity: the centre offset projected on the transverse line of action, times cos β_b
-        // to the flank normal; same for every point (a rigid shift once per revolution).
-        let runout = self.cos_bb
-            * (self.pinion.runout_m * (2.0 * PI * global / f64::from(self.z1)).sin()
-                + self.wheel.runout_m * (2.0 * PI * global / f64::from(self.z2)).sin());
+        // Eccentricity: the same for every point (a rigid shift once per revolution).
+        let runout = self.runout_m(global);
         let errors = self.has_errors();
         let n = self.points;
         for j in 0..n {
@@ -347,86 +344,47 @@ impl StageContact {
     /// sorted when a constant is added, so the final sort (stable, run-detecting) mostly merges.
     pub fn points_from(&self, pp: &PhasePoints, mesh_period: i64, out: &mut Vec<ContactPoint>) {
         out.clear();
-        let global = mesh_period as f64 + pp.phase;
-        let runout = self.cos_bb
-            * (self.pinion.runout_m * (2.0 * PI * global / f64::from(self.z1)).sin()
-                + self.wheel.runout_m * (2.0 * PI * global / f64::from(self.z2)).sin());
-        let errors = self.has_errors();
-        const MAX_GROUPS: usize = 8;
-        let k = pp.groups.len();
-        let mut pitch = [0.0; MAX_GROUPS];
-        let mut head = [0usize; MAX_GROUPS];
-        let mut end = [0usize; MAX_GROUPS];
-        let shifted = |q: &ContactPoint, pitch: f64| {
-            let mut e = q.separation_m + runout;
-            if errors {
-                e += pitch;
-            }
-            ContactPoint {
-                separation_m: e,
-                ..*q
-            }
-        };
-        if k > MAX_GROUPS {
-            for &(pair, a, b) in &pp.groups {
-                let p = self.pitch_separation_m(mesh_period - pair);
-                out.extend(pp.points[a..b].iter().map(|q| shifted(q, p)));
-            }
-            out.sort_unstable_by(point_order);
-            return;
-        }
-        for (g, &(pair, a, b)) in pp.groups.iter().enumerate() {
-            if errors {
-                pitch[g] = self.pitch_separation_m(mesh_period - pair);
-            }
-            (head[g], end[g]) = (a, b);
-        }
         // k-way merge of the pair runs (each sorted before the shift; a shift keeps it sorted
-        // unless rounding makes two separations equal, which the check below catches); `cur` holds
-        // each run's shifted head separation (∞ when the run is done)
-        let sep = |g: usize, idx: usize| {
-            let mut e = pp.points[idx].separation_m + runout;
-            if errors {
-                e += pitch[g];
-            }
-            e
-        };
-        let mut cur = [f64::INFINITY; MAX_GROUPS];
-        let mut total = 0;
-        for g in 0..k {
-            if head[g] < end[g] {
-                cur[g] = sep(g, head[g]);
-            }
-            total += end[g] - head[g];
-        }
-        out.reserve(total);
-        for _ in 0..total {
-            let mut b = 0;
-            for g in 1..k {
-                let lt = cur[g] < cur[b]
-                    || (cur[g] == cur[b] && head[g] < end[g] && {
-                        // equal separations: point_order's tie-break (strip, then u)
-                        let (x, y) = (&pp.points[head[g]], &pp.points[head[b]]);
-                        x.strip.cmp(&y.strip).then(x.u.total_cmp(&y.u)).is_lt()
-                    });
-                if lt {
-                    b = g;
+        // unless rounding makes two separations equal, which the check below catches)
+        match Merge::new(self, pp, mesh_period) {
+            Some(mut merge) => {
+                out.reserve(merge.left);
+                while let Some(q) = merge.next() {
+                    out.push(q);
+                }
+                if out.windows(2).all(|w| point_order(&w[0], &w[1]).is_lt()) {
+                    return;
                 }
             }
-            out.push(ContactPoint {
-                separation_m: cur[b],
-                ..pp.points[head[b]]
-            });
-            head[b] += 1;
-            cur[b] = if head[b] < end[b] {
-                sep(b, head[b])
-            } else {
-                f64::INFINITY
-            };
+            None => {
+                let global = mesh_period as f64 + pp.phase;
+                let runout = self.runout_m(global);
+                let errors = self.has_errors();
+                for &(pair, a, b) in &pp.groups {
+                    let p = self.pitch_separation_m(mesh_period - pair);
+                    out.extend(pp.points[a..b].iter().map(|q| {
+                        let mut e = q.separation_m + runout;
+                        if errors {
+                            e += p;
+                        }
+                        ContactPoint {
+                            separation_m: e,
+                            ..*q
+                        }
+                    }));
+                }
+            }
         }
-        if !out.windows(2).all(|w| point_order(&w[0], &w[1]).is_lt()) {
-            out.sort_unstable_by(point_order);
-        }
+        out.sort_unstable_by(point_order);
+    }
+
+    /// The eccentricity term of every point at mesh position `global` [m]: the centre offsets
+    /// projected on the transverse line of action, times cos β_b to the flank normal.
+    #[inline]
+    fn runout_m(&self, global: f64) -> f64 {
+        self.cos_bb
+            * (self.pinion.runout_m * (2.0 * PI * global / f64::from(self.z1)).sin()
+                + self.wheel.runout_m * (2.0 * PI * global / f64::from(self.z2)).sin())
     }
 
     /// [`solve_approach`] of [`Self::points_from`]`(pp, mesh_period)` with the same bits, merging
@@ -496,10 +454,7 @@ impl StageContact {
     /// and last separation extreme (rounding is monotone), so they are the shifted extremes of the
     /// runs, ordered as `point_order` orders them (`total_cmp`); (∞, −∞) without points.
     pub fn separation_bounds(&self, pp: &PhasePoints, mesh_period: i64) -> (f64, f64) {
-        let global = mesh_period as f64 + pp.phase;
-        let runout = self.cos_bb
-            * (self.pinion.runout_m * (2.0 * PI * global / f64::from(self.z1)).sin()
-                + self.wheel.runout_m * (2.0 * PI * global / f64::from(self.z2)).sin());
+        let runout = self.runout_m(mesh_period as f64 + pp.phase);
         let errors = self.has_errors();
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for &(pair, a, b) in &pp.groups {
@@ -698,10 +653,7 @@ impl<'a> Merge<'a> {
         if k > Self::MAX_GROUPS {
             return None;
         }
-        let global = mesh_period as f64 + pp.phase;
-        let runout = c.cos_bb
-            * (c.pinion.runout_m * (2.0 * PI * global / f64::from(c.z1)).sin()
-                + c.wheel.runout_m * (2.0 * PI * global / f64::from(c.z2)).sin());
+        let runout = c.runout_m(mesh_period as f64 + pp.phase);
         let mut m = Self {
             pp,
             k,
