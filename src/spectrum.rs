@@ -18,7 +18,11 @@
 //! largest third-party item in the module (README "Speed and size"). [`small_plan`] factors N as
 //! 2^a 3^b 5^c 7^d R: Radix4 (2^a), Radix3 (3^b), Butterfly5/Butterfly7, joined by MixedRadix, and
 //! Bluestein's algorithm over a Radix4 FFT for R (the primes above 7). Same transform, rounding-level
-//! differences (tests: ≤ 1e-12 of the largest bin against the planner).
+//! differences (tests: ≤ 1e-12 of the largest bin against the planner). A real input of even length
+//! N goes there through one complex transform of N/2 ([`Spectrometer::real_bins`]): the preset's
+//! default `simulate` with its 28 spectra of 18270 samples (2·3²·5·7·29, Bluestein for 29) 77 → 56 ms
+//! CPU in Node, +1.5 kB gzip; spectra within 5e-16 of the largest bin of the full transform's.
+//! Rustfft's Butterfly29 + Butterfly13 instead (the presets' primes) gave 67 ms for +9.2 kB gzip.
 
 use crate::error::{check_range, Bound, GearError};
 use rustfft::algorithm::butterflies::{Butterfly5, Butterfly7};
@@ -166,6 +170,9 @@ impl Planner {
 /// non-power-of-two length costs more than the transform).
 pub struct Spectrometer {
     planner: Planner,
+    /// Twiddles e^{−2πik/N}, k = 0…N/2, of the last length N of [`Spectrometer::real_bins`].
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+    twiddles: (usize, Vec<Complex<f64>>),
 }
 
 impl Default for Spectrometer {
@@ -178,7 +185,42 @@ impl Spectrometer {
     pub fn new() -> Self {
         Self {
             planner: Planner::new(),
+            twiddles: (0, Vec::new()),
         }
+    }
+
+    /// Bins 0…N/2 of the DFT of the real sequence `x` (N = len, even, ≥ 2) from one complex FFT of
+    /// length N/2: z_m = x_{2m} + i x_{2m+1}, Z = FFT(z), and with Z_{N/2} = Z_0
+    /// X_k = ½ (Z_k + Z̄_{N/2−k}) − ½ i e^{−2πik/N} (Z_k − Z̄_{N/2−k})
+    /// (the even/odd split of a real input; e.g. Press et al., *Numerical Recipes*, 3rd ed., §12.3.2).
+    /// The same bins as the full complex transform to rounding (test: ≤ 1e-12 of the largest).
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+    fn real_bins(&mut self, x: &[f64]) -> Vec<Complex<f64>> {
+        let n = x.len();
+        let m = n / 2;
+        let mut z: Vec<Complex<f64>> = x
+            .chunks_exact(2)
+            .map(|p| Complex::new(p[0], p[1]))
+            .collect();
+        self.planner.plan(m).process(&mut z);
+        if self.twiddles.0 != n {
+            let w = (0..=m)
+                .map(|k| {
+                    let a = 2.0 * PI * k as f64 / n as f64;
+                    Complex::new(a.cos(), -a.sin())
+                })
+                .collect();
+            self.twiddles = (n, w);
+        }
+        let w = &self.twiddles.1;
+        (0..=m)
+            .map(|k| {
+                let a = z[k % m];
+                let b = z[(m - k) % m].conj();
+                let (e, o) = ((a + b) * 0.5, (a - b) * Complex::new(0.0, -0.5));
+                e + w[k] * o
+            })
+            .collect()
     }
 
     /// See [`amplitude_bins`].
@@ -220,12 +262,16 @@ impl Spectrometer {
                 .collect(),
         };
         let gain: f64 = w.iter().sum();
-        let mut buf: Vec<Complex<f64>> = signal
-            .iter()
-            .zip(&w)
-            .map(|(x, wi)| Complex::new((x - mean) * wi, 0.0))
-            .collect();
-        self.planner.plan(n).process(&mut buf);
+        let values = signal.iter().zip(&w).map(|(x, wi)| (x - mean) * wi);
+        // wasm32: a real input of even length through the half-length transform (its small plan
+        // is about twice as fast); natively the planner's full complex transform, as before
+        let buf: Vec<Complex<f64>> = if cfg!(target_arch = "wasm32") && n % 2 == 0 {
+            self.real_bins(&values.collect::<Vec<f64>>())
+        } else {
+            let mut buf: Vec<Complex<f64>> = values.map(|v| Complex::new(v, 0.0)).collect();
+            self.planner.plan(n).process(&mut buf);
+            buf
+        };
         let half = n / 2;
         let gain = if gain > 0.0 { gain } else { 1.0 };
         Ok((0..=half)
@@ -504,6 +550,42 @@ mod tests {
                 .map(|(p, q)| (p - q).norm())
                 .fold(0.0, f64::max);
             assert!(diff <= 1e-12 * top, "n = {n}: {diff:e} of {top:e}");
+        }
+    }
+
+    /// The half-length transform of a real input (the wasm module's path) against the full complex
+    /// transform of the same values, bins 0…N/2, at the presets' window lengths (18270, 21840),
+    /// powers of two and other even lengths: measured largest difference ~1e-15 of the largest bin;
+    /// and a cosine on bin 7 reads its amplitude.
+    #[test]
+    fn real_input_half_length_matches_the_full_transform() {
+        let mut planner = rustfft::FftPlanner::<f64>::new();
+        let mut sp = Spectrometer::new();
+        for n in [
+            2usize, 4, 6, 22, 194, 360, 1002, 2018, 4096, 12288, 18270, 21840, 20014,
+        ] {
+            let x: Vec<f64> = (0..n)
+                .map(|i| {
+                    let t = i as f64 / n as f64;
+                    let noise = ((i * 7919 + 13) % 1009) as f64 / 1009.0 - 0.5;
+                    noise + 2.0 * (2.0 * PI * 7.0 * t).cos() + 0.1
+                })
+                .collect();
+            let mut full: Vec<Complex<f64>> = x.iter().map(|&v| Complex::new(v, 0.0)).collect();
+            planner.plan_fft_forward(n).process(&mut full);
+            let half = sp.real_bins(&x);
+            assert_eq!(half.len(), n / 2 + 1);
+            let top = full.iter().map(|c| c.norm()).fold(0.0, f64::max);
+            let diff = half
+                .iter()
+                .zip(&full)
+                .map(|(p, q)| (p - q).norm())
+                .fold(0.0, f64::max);
+            assert!(diff <= 1e-12 * top, "n = {n}: {diff:e} of {top:e}");
+            if n >= 1000 {
+                // 2 cos(2π 7 t): |X_7| = N (the noise adds a little)
+                assert!((half[7].norm() / n as f64 - 1.0).abs() < 0.05, "n = {n}");
+            }
         }
     }
 
