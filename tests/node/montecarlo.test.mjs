@@ -3,8 +3,8 @@
 // CLI's draws[0…3]. The draws (uniform variates, arithmetic and √ only, docs/model.md §8.2) are
 // bitwise equal; the measures pass through sin/cos of the runout and the dynamic run, where wasm32's
 // libm port and the system libm differ in the last bits (see ltca.test.mjs): the test prints the
-// count of bitwise-equal numbers and the largest relative difference (measured: 10 of 24 bitwise,
-// largest 5.5e-15, a stage-1 DTE 1×) and asserts ≤ 1e-12 on every measure. The summary of the CLI's own draws equals the CLI's summary exactly (the same f64s in,
+// count of bitwise-equal numbers and the largest relative difference (measured: 9 of 24 bitwise,
+// largest 6.3e-15, a stage-1 DTE 1×; the wasm's DTE 1× comes from a half-length real FFT) and asserts ≤ 1e-12 on every measure. The summary of the CLI's own draws equals the CLI's summary exactly (the same f64s in,
 // order-independent stats), and so does the summary of the samples in reverse order.
 import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
