@@ -221,3 +221,37 @@ fn pitch_deviations_at_light_load_lose_contact_over_the_hunting_period() {
     assert_eq!(r1.min_mesh_force_n, 0.0);
     assert_eq!(r2.contact_outcome, ContactOutcome::NoLoss);
 }
+
+/// A Monte Carlo sample's dynamic run (class 6, seed 1, sample 0: pitch deviations and runout on
+/// every gear, the default 0.141 s run) tabulates only the mesh periods of its force maps that it
+/// reaches (docs/model.md §7.6): stage 1 f_m1 t_end = 425 Hz · 0.141 s = 60 periods (+ the bracket's
+/// next position) of the hunting period lcm(17, 35) = 595; stage 2 30.9 of lcm(18, 66) = 198.
+#[test]
+fn monte_carlo_run_tabulates_only_the_reached_mesh_periods() {
+    use geardyn::montecarlo::{apply, draw, stage_tolerances};
+    let base = presets::ev_reducer();
+    let tol = stage_tolerances(&base, 6).unwrap();
+    let d = Design::new(apply(&base, &draw(&base, &tol, 1, 0))).unwrap();
+    let tv = tvms_report(&d, &d.params().tvms, true, None).unwrap();
+    let curves = mesh_stiffness_curves(&tv);
+    let mut sim = Simulation::new(&d, &d.params().dynamics, &curves).unwrap();
+    while sim.outcome().is_none() {
+        sim.advance(10_000);
+    }
+    let maps: Vec<_> = sim
+        .model()
+        .stages
+        .iter()
+        .map(|st| st.contact.as_ref().unwrap())
+        .collect();
+    assert_eq!(maps[0].mesh_periods, 595);
+    assert_eq!(maps[1].mesh_periods, 198);
+    // periods 0…60 and 0…30 (measured; an eager map would hold all 595 and 198)
+    let reached = [
+        maps[0].tabulated_mesh_periods(),
+        maps[1].tabulated_mesh_periods(),
+    ];
+    assert_eq!(reached, [61, 31]);
+    let r = sim.finish();
+    assert!(r.stages[0].response.is_some());
+}
