@@ -20,8 +20,9 @@
 //! Bluestein's algorithm over a Radix4 FFT for R (the primes above 7). Same transform, rounding-level
 //! differences (tests: ≤ 1e-12 of the largest bin against the planner). A real input of even length
 //! N goes there through one complex transform of N/2 ([`Spectrometer::real_bins`]): the preset's
-//! default `simulate` with its 28 spectra of 18270 samples (2·3²·5·7·29, Bluestein for 29) 77 → 56 ms
-//! CPU in Node, +1.5 kB gzip; spectra within 5e-16 of the largest bin of the full transform's.
+//! default `simulate` with its 28 spectra of 18270 samples (2·3²·5·7·29, Bluestein for 29) 80 → 60 ms
+//! CPU in Node (median of 6 paired process runs of 15, load 0.9–4.3), +1.5 kB gzip; spectra within
+//! 5e-16 of the largest bin of the full transform's.
 //! Rustfft's Butterfly29 + Butterfly13 instead (the presets' primes) gave 67 ms for +9.2 kB gzip.
 
 use crate::error::{check_range, Bound, GearError};
