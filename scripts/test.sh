@@ -37,7 +37,10 @@ step "wasm size budget"
 # (margin 5,554 B = 1.4 %). Next cut: serde_json + serde_path_to_error in the wasm (~165 kB pre-opt).
 # 412,000 -> 413,000 with the page design map's exports (map_axes, map_plan, map_ste_p2p) and the
 # heat map's `flagged` cells: 406,446 (main c393579) -> 412,303 B measured (+5,857 B; margin 697 B).
-WASM_GZ_BUDGET=413000
+# 413,000 -> 482,000 with the rest of the issue-12 page (merge of mapmore, mcpage, optpage, mcspeed2):
+# 476,171 B measured (1,105,397 raw; margin 5,829 B = 1.2 %); the optimiser exports alone +59 kB
+# (argmin, anyhow, the evaluation glue, serde of request and report: README "Speed and size").
+WASM_GZ_BUDGET=482000
 wasm_raw=$(wc -c < pkg/geardyn_bg.wasm)
 wasm_gz=$(gzip -9 < pkg/geardyn_bg.wasm | wc -c)
 printf 'wasm size: %s bytes raw, %s bytes gzip -9 (budget %s)\n' "$wasm_raw" "$wasm_gz" "$WASM_GZ_BUDGET"
