@@ -126,6 +126,13 @@ test('optimiser: Cancel terminates the workers; the next run completes', async (
   // while it runs the pool's watchdog allows 10 min of silence (the minimum-τ grid posts nothing)
   const timeouts = () => page.evaluate(() => document.querySelector('#opt-study').optStudy.getPool().workers.map((w) => w.timeoutMs));
   assert.deepEqual(await timeouts(), [600_000, 600_000]);
+  // while the optimiser holds the pool, every other study names it (and starts nothing)
+  for (const [run, error, section] of [['#sweep-run', '#sweep-error', '#studies'], ['#map-run', '#map-error', '#map-study'], ['#mc-run', '#mc-error', '#mc-study']]) {
+    await page.click(run);
+    assert.equal(await page.textContent(error), 'The optimiser below is running on the worker pool: wait for it or cancel it first.', run);
+    assert.equal(await page.isVisible(error), true, error);
+    if (section !== '#studies') assert.equal(await page.getAttribute(section, 'data-state'), 'idle', section);
+  }
   await page.click('#opt-cancel');
   await waitEnd(page);
   assert.equal(await state(page), 'cancelled');

@@ -19,6 +19,21 @@ export const val = (st, key) => {
   return v !== undefined && v !== null ? v : st.response?.[key];
 };
 
+/**
+ * A Studies run's first check: hides `err`; when another study holds the worker pool (`busy()` names
+ * it as seen from the caller: 'sweep above', 'optimiser below', …) says so in `err` and returns false.
+ * @param {() => string | null} busy
+ * @param {HTMLElement} err
+ */
+export function poolFree(busy, err) {
+  err.hidden = true;
+  const holder = busy();
+  if (!holder) return true;
+  err.hidden = false;
+  err.textContent = `The ${holder} is running on the worker pool: wait for it or cancel it first.`;
+  return false;
+}
+
 // Table columns per stage: [key, header html, unit key, decimals, csv name, csv unit, title, value(stage)]
 export const COLS = [
   ['helix_angle_rad', 'β', 'deg', 2, 'helix_angle', 'rad', 'Reference helix angle of the stage'],

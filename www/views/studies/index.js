@@ -12,7 +12,7 @@ import { ChartView, drawCharts } from '../../results.js';
 import { formatSig, parseNumber } from '../../units.js';
 import { SWEEP_PARAMETERS, sweepValues, isBeta } from '../../sweep.js';
 import { csvText, jsonText, download, fileName, attachChartExport, exportMessage } from '../../export.js';
-import { COLS, el, fin, val, stageOf, median } from './common.js';
+import { COLS, el, fin, val, stageOf, median, poolFree } from './common.js';
 import { ResultSlot } from '../../result-slot.js';
 import { SweepTable, tableRows } from './table.js';
 import { showSummary } from './summary.js';
@@ -105,7 +105,7 @@ export class StudiesView {
     this.mapStudy = new MapStudy({
       root: this.$('#map-study'),
       pool: () => this.#pool(),
-      busy: () => !!this.running || !!this.mcStudy?.running || !!this.optStudy?.running,
+      busy: () => this.#poolHolder('map'),
       readInput,
       core,
       loadParams,
@@ -115,7 +115,7 @@ export class StudiesView {
     this.mcStudy = new MonteCarloStudy({
       root: this.$('#mc-study'),
       pool: () => this.#pool(),
-      busy: () => !!this.running || !!this.mapStudy?.running || !!this.optStudy?.running,
+      busy: () => this.#poolHolder('mc'),
       readInput,
       core,
       version,
@@ -125,9 +125,29 @@ export class StudiesView {
     });
     // The optimiser (www/views/studies/optimize.js): its searches run on the same pool.
     this.optStudy = new OptimizeStudy({
-      root: this.$('#opt-study'), pool: () => this.#pool(), busy: () => !!this.running || !!this.mapStudy?.running || !!this.mcStudy?.running,
+      root: this.$('#opt-study'), pool: () => this.#pool(), busy: () => this.#poolHolder('opt'),
       readInput, core, loadParams, draw, onChartError, version, describeInputs,
     });
+  }
+
+  /**
+   * The study other than `self` that holds the worker pool, named as seen from `self`'s place on the
+   * page (the studies sit in the order sweep, design map, Monte Carlo, optimiser): 'sweep above',
+   * 'optimiser below', …; null when none holds it.
+   * @param {'sweep' | 'map' | 'mc' | 'opt'} self
+   * @returns {string | null}
+   */
+  #poolHolder(self) {
+    const studies = [
+      ['sweep', 'sweep', this.running],
+      ['map', 'design map', this.mapStudy?.running],
+      ['mc', 'Monte Carlo', this.mcStudy?.running],
+      ['opt', 'optimiser', this.optStudy?.running],
+    ];
+    const at = studies.findIndex(([key]) => key === self);
+    const i = studies.findIndex(([key, , running]) => key !== self && !!running);
+    if (i < 0) return null;
+    return `${studies[i][1]} ${i < at ? 'above' : 'below'}`;
   }
 
   /** Test hook (?testhooks): the pool, made now if needed. */
@@ -244,13 +264,7 @@ export class StudiesView {
 
   run() {
     if (this.running) return;
-    this.errorBox.hidden = true;
-    if (this.mapStudy?.running || this.mcStudy?.running || this.optStudy?.running) {
-      this.errorBox.hidden = false;
-      const which = this.mapStudy?.running ? 'design map' : this.mcStudy?.running ? 'Monte Carlo' : 'optimiser';
-      this.errorBox.textContent = `The ${which} below is running on the worker pool: wait for it or cancel it first.`;
-      return;
-    }
+    if (!poolFree(() => this.#poolHolder('sweep'), this.errorBox)) return;
     const { params, errors } = this.readInput();
     const setup = this.#readSetup();
     if (errors.length || setup.error) {

@@ -26,7 +26,7 @@
 import { formatSig } from '../../units.js';
 import { SWEEP_PARAMETERS } from '../../sweep.js';
 import { MAP_AXES, MAP_MEASURES, mapPlan, cellXY, measureValue, mapOptimum, minTauCell, checkConstraints, violations } from '../../map.js';
-import { el } from './common.js';
+import { el, poolFree } from './common.js';
 import { ChartView, drawCharts } from '../../results.js';
 import { csvText, jsonText, download, fileName, exportMessage } from '../../export.js';
 
@@ -53,7 +53,7 @@ export class MapStudy {
    * @param {object} o
    * @param {HTMLElement} o.root  the map section
    * @param {() => import('../../pool.js').WorkerPool} o.pool
-   * @param {() => boolean} o.busy  another Studies run holds the pool
+   * @param {() => string | null} o.busy  the other Studies run that holds the pool ('sweep above', …), or null
    * @param {() => {params: object, errors: object[]}} o.readInput
    * @param {any} o.core  the wasm module (sweep_point_params, map_axes, map_plan, version)
    * @param {((params: object) => void) | null} o.loadParams  loads a parameter set into the form
@@ -292,12 +292,7 @@ export class MapStudy {
   run() {
     if (this.running) return;
     const err = this.$('#map-error');
-    err.hidden = true;
-    if (this.busy()) {
-      err.hidden = false;
-      err.textContent = 'The sweep above is running on the worker pool: wait for it or cancel it first.';
-      return;
-    }
+    if (!poolFree(this.busy, err)) return;
     const { params, errors } = this.readInput();
     const s = this.#readSetup();
     if (errors.length || s.error) {

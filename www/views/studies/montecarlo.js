@@ -18,7 +18,7 @@ import { formatSig, parseNumber } from '../../units.js';
 import { csvText, jsonText, download, fileName, exportMessage } from '../../export.js';
 import { ResultSlot } from '../../result-slot.js';
 import { ChartView, drawCharts } from '../../results.js';
-import { S_COLORS, el, fin } from './common.js';
+import { S_COLORS, el, fin, poolFree } from './common.js';
 
 const FIELDS = ['grade', 'samples', 'seed', 'bins', 'points'];
 const SAFE_SEED = Number.MAX_SAFE_INTEGER; // a JS number carries integers exactly up to 2^53 − 1
@@ -48,7 +48,7 @@ export class MonteCarloStudy {
    * @param {object} o
    * @param {HTMLElement} o.root  the Monte Carlo section
    * @param {() => import('../../pool.js').WorkerPool} o.pool
-   * @param {() => boolean} o.busy  another Studies run holds the pool
+   * @param {() => string | null} o.busy  the other Studies run that holds the pool ('sweep above', …), or null
    * @param {() => {params: object, errors: object[]}} o.readInput
    * @param {any} o.core  the wasm module on this thread (montecarlo_summary, flank_tolerances)
    * @param {string} o.version
@@ -208,12 +208,11 @@ export class MonteCarloStudy {
   run() {
     if (this.running) return;
     const err = this.$('#mc-error');
-    err.hidden = true;
+    if (!poolFree(this.busy, err)) return;
     const fail = (text) => {
       err.hidden = false;
       err.textContent = text;
     };
-    if (this.busy()) return fail('Another study (the sweep or the design map) is running on the worker pool: wait for it or cancel it first.');
     const { params, errors } = this.readInput();
     const s = this.#readSetup();
     if (s.error) return fail(`Fix the Monte Carlo set-up first: ${s.error.field}: ${s.error.message}`);

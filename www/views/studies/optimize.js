@@ -18,7 +18,7 @@ import { formatSig, parseNumber } from '../../units.js';
 import { csvText, jsonText, download, fileName, attachChartExport, exportMessage } from '../../export.js';
 import { ChartView, drawCharts } from '../../results.js';
 import { ResultSlot } from '../../result-slot.js';
-import { el, fin, S_COLORS } from './common.js';
+import { el, fin, S_COLORS, poolFree } from './common.js';
 
 /** The core's parameters (src/sweep.rs SweepParameter names): symbol, unit, default bounds from the base value `v`. */
 export const OPT_PARAMETERS = {
@@ -80,7 +80,7 @@ export class OptimizeStudy {
    * @param {object} o
    * @param {HTMLElement} o.root  the optimiser section
    * @param {() => import('../../pool.js').WorkerPool} o.pool
-   * @param {() => boolean} o.busy  another Studies run holds the pool
+   * @param {() => string | null} o.busy  the other Studies run that holds the pool ('sweep above', …), or null
    * @param {() => {params: object, errors: object[]}} o.readInput
    * @param {any} o.core  the wasm module (sweep_point_params, geometry on this thread)
    * @param {((params: object) => void) | null} o.loadParams
@@ -268,12 +268,7 @@ export class OptimizeStudy {
   async run() {
     if (this.running) return;
     const err = this.$('#opt-error');
-    err.hidden = true;
-    if (this.busy()) {
-      err.hidden = false;
-      err.textContent = 'Another study is running on the worker pool: wait for it or cancel it first.';
-      return;
-    }
+    if (!poolFree(this.busy, err)) return;
     const { params, errors } = this.readInput();
     const s = this.readSetup();
     if (errors.length || s.error) {
