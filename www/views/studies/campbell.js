@@ -2,7 +2,8 @@
 // natural frequency.
 
 import { formatFixed } from '../../units.js';
-import { S_COLORS, GREY, el, fin, stageOf, speedAxis, withResults } from './common.js';
+import { S_COLORS, GREY, stageOf, speedAxis, withResults } from './common.js';
+import { el, fin } from '../view.js';
 
 /**
  * Campbell diagram: k·f_m of both stages (k = 1, 2, 3; the core's mesh frequency of each point)

@@ -5,13 +5,6 @@ import { UNITS } from '../../units.js';
 export const S_COLORS = ['#1F77B4', '#D62728'];
 export const GREY = '#8a949e';
 
-export const el = (tag, attrs = {}, html) => {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) if (v != null && v !== false) e.setAttribute(k, v === true ? '' : v);
-  if (html != null) e.innerHTML = html;
-  return e;
-};
-export const fin = (v) => typeof v === 'number' && Number.isFinite(v);
 /** A stage value at `key`, also looked up under the stage's `response` (window statistics). */
 export const val = (st, key) => {
   if (st == null) return undefined;

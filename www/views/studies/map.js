@@ -26,7 +26,8 @@
 import { formatSig } from '../../units.js';
 import { SWEEP_PARAMETERS } from '../../sweep.js';
 import { MAP_AXES, MAP_MEASURES, mapPlan, cellXY, measureValue, mapOptimum, minTauCell, checkConstraints, violations } from '../../map.js';
-import { el, poolFree } from './common.js';
+import { poolFree } from './common.js';
+import { el } from '../view.js';
 import { ChartView, drawCharts } from '../../results.js';
 import { csvText, jsonText, download, fileName, exportMessage } from '../../export.js';
 

@@ -18,7 +18,8 @@ import { formatSig, parseNumber } from '../../units.js';
 import { csvText, jsonText, download, fileName, exportMessage } from '../../export.js';
 import { ResultSlot } from '../../result-slot.js';
 import { ChartView, drawCharts } from '../../results.js';
-import { S_COLORS, el, fin, poolFree } from './common.js';
+import { S_COLORS, poolFree } from './common.js';
+import { el, fin } from '../view.js';
 
 const FIELDS = ['grade', 'samples', 'seed', 'bins', 'points'];
 const SAFE_SEED = Number.MAX_SAFE_INTEGER; // a JS number carries integers exactly up to 2^53 − 1

@@ -18,7 +18,8 @@ import { formatSig, parseNumber } from '../../units.js';
 import { csvText, jsonText, download, fileName, attachChartExport, exportMessage } from '../../export.js';
 import { ChartView, drawCharts } from '../../results.js';
 import { ResultSlot } from '../../result-slot.js';
-import { el, fin, S_COLORS, poolFree } from './common.js';
+import { S_COLORS, poolFree } from './common.js';
+import { el, fin } from '../view.js';
 
 /** The core's parameters (src/sweep.rs SweepParameter names): symbol, unit, default bounds from the base value `v`. */
 export const OPT_PARAMETERS = {

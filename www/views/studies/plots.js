@@ -3,7 +3,8 @@
 
 import { formatSig } from '../../units.js';
 import { SWEEP_PARAMETERS, isBeta } from '../../sweep.js';
-import { S_COLORS, fin, stageOf, speedAxis, withResults } from './common.js';
+import { S_COLORS, stageOf, speedAxis, withResults } from './common.js';
+import { fin } from '../view.js';
 
 /** One measure of both stages vs the swept parameter; `d` = {sw, n, summary}. */
 export function vsSpec(d, width, height, { key, y, f, measure, xLabel, speed = false }) {

@@ -4,7 +4,8 @@
 import { formatFixed, formatSig } from '../../units.js';
 import { SWEEP_PARAMETERS } from '../../sweep.js';
 import { QuantityTable } from '../../quantity-table.js';
-import { MEASURES, PAIRS, el, fin } from './common.js';
+import { MEASURES, PAIRS } from './common.js';
+import { el, fin } from '../view.js';
 
 /** Show the summary of `sw` in `box`. */
 export function showSummary(box, sw) {

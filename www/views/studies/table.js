@@ -5,7 +5,8 @@ import { fromSI, formatFixed, formatSig } from '../../units.js';
 import { SWEEP_PARAMETERS } from '../../sweep.js';
 import { describeCoreError } from '../../form.js';
 import { outcomeText } from '../dynamics.js';
-import { COLS, UNIT_LABEL, el, fin, val, stageOf } from './common.js';
+import { COLS, UNIT_LABEL, val, stageOf } from './common.js';
+import { el, fin } from '../view.js';
 
 export class SweepTable {
   /** @param {HTMLTableElement} table */

@@ -3,7 +3,8 @@
 // a tall peak in front hides the lines behind it; the amplitude scale bar is the spec's scale_bar.
 
 import { formatFixed, formatSig } from '../../units.js';
-import { S_COLORS, fin, withResults } from './common.js';
+import { S_COLORS, withResults } from './common.js';
+import { fin } from '../view.js';
 
 /**
  * Waterfall of one stage's DTE amplitude spectrum over the speed sweep: one line per rpm point,
