@@ -3,7 +3,8 @@
 //! [`HeatMap`] (the `heatmap` field of a [`ChartSpec`](super::ChartSpec)) gives the cell centres
 //! in x and y (strictly increasing, finite), the values row-major y-major
 //! (`values[iy · nx + ix]`), the value's label with its unit (`"p [MPa]"`), an optional colour
-//! range, and marker points with labels ("optimum ★", "design load"). A missing or non-finite
+//! range, and marker points with labels ("optimum ★", "design load"; each on a box of white or
+//! ink, whichever has the larger WCAG contrast with the point's cell). A missing or non-finite
 //! value (`None`, JSON `null`, NaN) is drawn as a hatched grey cell, never as a colour. The
 //! `flagged` cells (e.g. a design map's constraint violations) keep their colour under a
 //! cross-hatch the other way (white under dark lines, so it reads on every colour). The
@@ -244,6 +245,14 @@ impl Grid {
         (self.ye[0], self.ye[self.ye.len() - 1])
     }
 
+    /// The colour drawn at (x, y): its cell's viridis colour, the missing cells' grey.
+    pub(super) fn colour_at(&self, x: f64, y: f64) -> RGBColor {
+        match self.cell_at(x, y).and_then(|c| c.value) {
+            Some(v) => viridis((v - self.lo) / (self.hi - self.lo)),
+            None => MISSING_BG,
+        }
+    }
+
     fn is_flagged(&self, i: usize) -> bool {
         self.flagged.get(i).copied().unwrap_or(false)
     }
@@ -297,6 +306,35 @@ pub fn viridis(t: f64) -> RGBColor {
     let (a, b) = (VIRIDIS[k], VIRIDIS[k + 1]);
     let mix = |p: u8, q: u8| (p as f64 + r * (q as f64 - p as f64)).round() as u8;
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// WCAG 2.x relative luminance of an sRGB colour (0 black … 1 white).
+fn luminance(c: RGBColor) -> f64 {
+    let lin = |u: u8| {
+        let v = u as f64 / 255.0;
+        if v <= 0.04045 {
+            v / 12.92
+        } else {
+            ((v + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    0.2126 * lin(c.0) + 0.7152 * lin(c.1) + 0.0722 * lin(c.2)
+}
+
+/// WCAG contrast ratio of two colours (1 … 21).
+fn contrast(a: RGBColor, b: RGBColor) -> f64 {
+    let (la, lb) = (luminance(a), luminance(b));
+    (la.max(lb) + 0.05) / (la.min(lb) + 0.05)
+}
+
+/// A point label's (box, text) colours over a cell of colour `cell`: white under ink where white
+/// stands out more from the cell (the dark end of viridis), ink under white where the ink does.
+pub fn label_colours(cell: RGBColor) -> (RGBColor, RGBColor) {
+    if contrast(WHITE, cell) >= contrast(INK, cell) {
+        (WHITE, INK)
+    } else {
+        (INK, WHITE)
+    }
 }
 
 const MISSING_BG: RGBColor = RGBColor(236, 236, 236);
@@ -415,18 +453,24 @@ impl Grid {
             ))
             .map_err(draw_err)?;
             if !p.label.is_empty() {
-                let size = kind.font_size(11.0 * s);
+                // On a box in the colour that stands out most from the point's cell, the text in
+                // the other colour (a halo alone is lost on viridis's dark end).
+                let (bg, fg) = label_colours(self.colour_at(p.x, p.y));
+                let (tw, th) = m.text_size(&p.label, 11.0 * s, false);
                 let ty = c.1 - (8.0 * s) as i32;
-                let pos = Pos::new(HPos::Center, VPos::Bottom);
-                let d = (1.5 * s).round().max(1.0) as i32;
-                let halo = TextStyle::from((super::FAMILY, size))
-                    .pos(pos)
-                    .color(&WHITE);
-                for (dx, dy) in [(-d, 0), (d, 0), (0, -d), (0, d)] {
-                    area.draw_text(&p.label, &halo, (c.0 + dx, ty + dy))
-                        .map_err(draw_err)?;
-                }
-                let ink = TextStyle::from((super::FAMILY, size)).pos(pos).color(&INK);
+                let (padx, pady) = ((3.0 * s).round() as i32, (1.0 * s).round() as i32);
+                let half = (tw / 2.0).ceil() as i32;
+                area.draw(&Rectangle::new(
+                    [
+                        (c.0 - half - padx, ty - th.ceil() as i32 - pady),
+                        (c.0 + half + padx, ty + pady),
+                    ],
+                    bg.filled(),
+                ))
+                .map_err(draw_err)?;
+                let ink = TextStyle::from((super::FAMILY, kind.font_size(11.0 * s)))
+                    .pos(Pos::new(HPos::Center, VPos::Bottom))
+                    .color(&fg);
                 area.draw_text(&p.label, &ink, (c.0, ty))
                     .map_err(draw_err)?;
                 labels.push(super::PlacedLabel {
@@ -434,7 +478,8 @@ impl Grid {
                     x_px: (c.0 + ax) as f64 / s,
                     y_px: (ty + ay) as f64 / s,
                     width_px: m.text_size(&p.label, 11.0, false).0,
-                    color: super::hex(INK),
+                    color: super::hex(fg),
+                    background: Some(super::hex(bg)),
                     series: None,
                     kind: p.kind.clone().or_else(|| Some("point".into())),
                 });

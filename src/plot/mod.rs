@@ -284,6 +284,8 @@ pub struct PlacedLabel {
     pub y_px: f64,
     pub width_px: f64,
     pub color: String,
+    /// The box drawn behind the text (`#RRGGBB`), where there is one (heat-map point labels).
+    pub background: Option<String>,
     pub series: Option<usize>,
     pub kind: Option<String>,
 }
@@ -1007,6 +1009,7 @@ impl Chart {
                         y_px: ty,
                         width_px: tw,
                         color: hex(color),
+                        background: None,
                         series: Some(mk.series),
                         kind: mk.kind.clone(),
                     });
@@ -1063,6 +1066,7 @@ impl Chart {
                         y_px: to_css(ly),
                         width_px: tw,
                         color: hex(INK),
+                        background: None,
                         series: None,
                         kind: Some("scale_bar".into()),
                     });

@@ -670,3 +670,74 @@ fn viridis_ends_and_middle_are_matplotlibs() {
     assert_eq!(heatmap::viridis(-1.0), heatmap::viridis(0.0));
     assert_eq!(heatmap::viridis(f64::NAN), heatmap::viridis(0.0));
 }
+
+#[test]
+fn heatmap_point_labels_sit_on_a_box_that_contrasts_with_their_cell() {
+    // The point (20, 2) is cell (ix 2, iy 1) = values[6]; the range is fixed at [100, 210].
+    let draw = |v6: f64| {
+        let mut v = ramp_values();
+        v[6] = Some(v6);
+        let mut spec = heat_spec(v);
+        spec.heatmap.as_mut().unwrap().range = Some([100.0, 210.0]);
+        super::svg(spec, &figure()).unwrap()
+    };
+    let label = |f: &Frame| {
+        f.labels
+            .iter()
+            .find(|l| l.kind.as_deref() == Some("optimum"))
+            .cloned()
+            .expect("the point's label")
+    };
+    let text_fill = |svg: &str| {
+        // plotters writes `<text … fill="#RRGGBB">`, the text on the next line
+        let lines: Vec<&str> = svg.lines().collect();
+        let k = lines.iter().position(|l| l.contains("optimum ★")).unwrap();
+        let open = lines[..k]
+            .iter()
+            .rev()
+            .find(|l| l.contains("<text"))
+            .unwrap();
+        open.split("fill=\"").nth(1).unwrap()[..7].to_string()
+    };
+    let (white, ink) = (hex(WHITE), hex(INK));
+    // Dark cell (viridis 0, luminance 0.019): a white box, ink text.
+    let (dark_svg, dark) = draw(100.0);
+    let l = label(&dark);
+    assert_eq!(
+        (l.background.as_deref(), l.color.as_str()),
+        (Some(white.as_str()), ink.as_str())
+    );
+    assert_eq!(text_fill(&dark_svg), ink);
+    // Light cell (viridis 1, luminance 0.78): an ink box, white text.
+    let (light_svg, light) = draw(210.0);
+    let l = label(&light);
+    assert_eq!(
+        (l.background.as_deref(), l.color.as_str()),
+        (Some(ink.as_str()), white.as_str())
+    );
+    assert_eq!(text_fill(&light_svg), white);
+    // The box is drawn: one white rectangle more on the dark cell, one ink rectangle more on the light.
+    assert_eq!(
+        rects_filled(&dark_svg, &white),
+        rects_filled(&light_svg, &white) + 1
+    );
+    assert_eq!(
+        rects_filled(&light_svg, &ink),
+        rects_filled(&dark_svg, &ink) + 1
+    );
+    // The choice is the colour of larger WCAG contrast: white over viridis below mid-teal, ink above.
+    assert_eq!(heatmap::label_colours(heatmap::viridis(0.0)), (WHITE, INK));
+    assert_eq!(
+        heatmap::label_colours(heatmap::viridis(0.375)),
+        (WHITE, INK)
+    );
+    assert_eq!(
+        heatmap::label_colours(heatmap::viridis(0.625)),
+        (INK, WHITE)
+    );
+    assert_eq!(heatmap::label_colours(heatmap::viridis(1.0)), (INK, WHITE));
+    assert_eq!(
+        heatmap::label_colours(RGBColor(236, 236, 236)),
+        (INK, WHITE)
+    );
+}
