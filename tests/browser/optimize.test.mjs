@@ -113,6 +113,26 @@ test('optimiser: page = CLI (1e-9), Pareto 3 points on 2 workers = --pareto 3, L
   assert.ok(Math.abs(deg(params.stages[1].beta_rad) - want.optimum.x[1]) < 1e-6, `${deg(params.stages[1].beta_rad)} vs ${want.optimum.x[1]}`);
   assert.equal(await page.getAttribute('#opt-study', 'data-stale'), 'true', 'the form changed: the run is stale');
   assert.equal(await page.isHidden('#opt-stale'), false);
+  // The tables: on desktop (1280, 1366 px) they fit the section (long texts wrap); on a phone (390 px)
+  // they scroll inside their wrapper; the page never scrolls sideways.
+  for (const [width, fits] of [[1280, true], [1366, true], [390, false]]) {
+    await page.setViewportSize({ width, height: 900 });
+    const m = await page.evaluate(() => ({
+      page: document.documentElement.scrollWidth - document.documentElement.clientWidth,
+      section: document.querySelector('#opt-study').getBoundingClientRect().right,
+      wraps: ['#opt-table', '#opt-pareto-table'].map((s) => {
+        const w = document.querySelector(s).parentElement;
+        return { s, right: w.getBoundingClientRect().right, over: w.scrollWidth - w.clientWidth, scrolls: getComputedStyle(w).overflowX === 'auto' };
+      }),
+    }));
+    assert.equal(m.page, 0, `${width} px: no sideways page scroll`);
+    for (const w of m.wraps) {
+      assert.ok(w.right <= m.section + 0.5, `${width} px: ${w.s}'s wrapper inside the section`);
+      assert.ok(w.scrolls, `${width} px: ${w.s}'s wrapper scrolls`);
+      if (fits) assert.equal(w.over, 0, `${width} px: ${w.s} fits its wrapper`);
+    }
+    if (width === 390) await (await page.$('#opt-study')).screenshot({ path: join(RESULTS, 'studies-optimize-phone.png') });
+  }
   assert.deepEqual(problems, []);
   await context.close();
 });

@@ -496,7 +496,7 @@ export class OptimizeStudy {
       } else {
         const o = pt.optimum;
         tr.append(el('td', {}, String(k + 1)), el('td', {}, f(pt.max_axial_force_n, 6)), el('td', {}, f(o.measures ? Math.abs(o.measures.intermediate_shaft_axial_n) : null, 6)), el('td', {}, f(o.value)),
-          ...o.x.map((v) => el('td', {}, f(v, 6))), el('td', {}, o.feasible ? 'yes' : 'no'), el('td', { title: pt.termination.kind === 'other' ? pt.termination.reason : null }, pt.termination.kind === 'other' ? (pt.termination.reason.length > 32 ? `${pt.termination.reason.slice(0, 30)}…` : pt.termination.reason) : pt.termination.kind));
+          ...o.x.map((v) => el('td', {}, f(v, 6))), el('td', {}, o.feasible ? 'yes' : 'no'), el('td', { class: 'wrap', title: pt.termination.kind === 'other' ? pt.termination.reason : null }, pt.termination.kind === 'other' ? (pt.termination.reason.length > 32 ? `${pt.termination.reason.slice(0, 30)}…` : pt.termination.reason) : pt.termination.kind));
       }
       body.append(tr);
     });
