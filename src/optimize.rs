@@ -244,45 +244,62 @@ pub struct Evaluated {
     pub violation: f64,
 }
 
-/// Objective and constraint measures of a parameter set, or the design's typed error.
+/// Objective and constraint measures of a parameter set, or the design's typed error. τ, ΔK and
+/// STE p2p and the constraints (ε_γ, the static axial force) need no time integration: for them
+/// the static path ([`report::static_report`]) gives the same numbers, bit for bit, and the same
+/// errors of the run's set-up; DTE 1× and the RMS mesh force run the dynamics to the end
+/// ([`report::simulate_report`]). One difference: under ΔK a design whose dynamic run would end
+/// without a response (divergence) is no longer an error (its ΔK does not depend on the run).
 pub fn evaluate(
     p: ReducerParams,
     objective: Objective,
     constraints: &Constraints,
 ) -> Result<Evaluated, GearError> {
     let design = Design::new(p)?;
-    let r = report::simulate_report(&design)?;
-    let m = DesignMeasures::of(&r);
-    let ste = match objective {
-        Objective::SteP2p => Some(crate::map::ste_p2p_m(
-            &design,
-            &crate::ltca::LtcaOptions::default(),
-        )?),
-        _ => None,
+    let (obj, eps_gamma, axial_n) = match objective {
+        Objective::Tau | Objective::DeltaK | Objective::SteP2p => {
+            let r = report::static_report(&design)?;
+            let ste = match objective {
+                Objective::SteP2p => Some(crate::map::ste_p2p_m(
+                    &design,
+                    &crate::ltca::LtcaOptions::default(),
+                )?),
+                _ => None,
+            };
+            let stage = |s: usize| &r.tvms.stages[s];
+            let obj = std::array::from_fn(|s| match objective {
+                Objective::Tau => design.geometry()[s].tau,
+                Objective::DeltaK => stage(s).tvms.delta_k_n_per_m,
+                _ => ste.map_or(0.0, |v| v[s]),
+            });
+            let eps_gamma = std::array::from_fn(|s| stage(s).geometry.geometry.eps_gamma);
+            (obj, eps_gamma, r.intermediate_shaft.net_axial_n)
+        }
+        Objective::Dte1x | Objective::RmsMeshForce => {
+            let r = report::simulate_report(&design)?;
+            let m = DesignMeasures::of(&r);
+            let mut obj = [0.0; 2];
+            for (s, o) in obj.iter_mut().enumerate() {
+                let no_response = || GearError::Internal {
+                    name: format!("stages[{s}].dynamics"),
+                    message: format!(
+                        "the dynamic run ended without results ({:?})",
+                        r.dynamics.outcome
+                    ),
+                };
+                *o = match objective {
+                    Objective::Dte1x => m.stages[s].ok_or_else(no_response)?.dte_amplitude_1x_m,
+                    _ => m.rms_mesh_force_n[s].ok_or_else(no_response)?,
+                };
+            }
+            (obj, m.eps_gamma, m.intermediate_shaft_axial_n)
+        }
     };
-    let mut obj = [0.0; 2];
-    for (s, o) in obj.iter_mut().enumerate() {
-        let st = m.stages[s];
-        let no_response = || GearError::Internal {
-            name: format!("stages[{s}].dynamics"),
-            message: format!(
-                "the dynamic run ended without results ({:?})",
-                r.dynamics.outcome
-            ),
-        };
-        *o = match objective {
-            Objective::Tau => design.geometry()[s].tau,
-            Objective::SteP2p => ste.map_or(0.0, |v| v[s]),
-            Objective::Dte1x => st.ok_or_else(no_response)?.dte_amplitude_1x_m,
-            Objective::DeltaK => st.ok_or_else(no_response)?.delta_k_n_per_m,
-            Objective::RmsMeshForce => m.rms_mesh_force_n[s].ok_or_else(no_response)?,
-        };
-    }
     Ok(Evaluated {
         objective: obj,
-        eps_gamma: m.eps_gamma,
-        intermediate_shaft_axial_n: m.intermediate_shaft_axial_n,
-        violation: violation(constraints, &m.eps_gamma, m.intermediate_shaft_axial_n),
+        eps_gamma,
+        intermediate_shaft_axial_n: axial_n,
+        violation: violation(constraints, &eps_gamma, axial_n),
     })
 }
 
@@ -365,6 +382,10 @@ pub struct OptimizeReport {
 
 /// `progress(evaluations so far, best value so far)`, called after every evaluation of the search.
 pub type Progress<'a> = Option<&'a dyn Fn(usize, f64)>;
+
+/// `tau_progress(checked, candidates)`, called after each axial-force check of the minimum-τ
+/// comparison (candidates in τ order, up to the first feasible one; only with an axial bound).
+pub type TauProgress<'a> = Option<&'a dyn Fn(usize, usize)>;
 
 struct Problem<'a> {
     base: &'a ReducerParams,
@@ -463,7 +484,7 @@ impl CostFunction for Problem<'_> {
 
 /// Run the search on `base` (the request validated first).
 pub fn optimize(base: &ReducerParams, req: &OptimizeRequest) -> Result<OptimizeReport, GearError> {
-    run(base, req, true, None)
+    run(base, req, true, None, None)
 }
 
 /// [`optimize`] with `progress(evaluations, best value so far)` after every evaluation (the
@@ -473,7 +494,18 @@ pub fn optimize_with_progress(
     req: &OptimizeRequest,
     progress: &dyn Fn(usize, f64),
 ) -> Result<OptimizeReport, GearError> {
-    run(base, req, true, Some(progress))
+    run(base, req, true, Some(progress), None)
+}
+
+/// [`optimize_with_progress`] with `tau_progress` during the minimum-τ comparison as well (the
+/// numbers are the same).
+pub fn optimize_with_phases(
+    base: &ReducerParams,
+    req: &OptimizeRequest,
+    progress: &dyn Fn(usize, f64),
+    tau_progress: &dyn Fn(usize, usize),
+) -> Result<OptimizeReport, GearError> {
+    run(base, req, true, Some(progress), Some(tau_progress))
 }
 
 fn run(
@@ -481,6 +513,7 @@ fn run(
     req: &OptimizeRequest,
     with_tau: bool,
     progress: Progress,
+    tau_progress: TauProgress,
 ) -> Result<OptimizeReport, GearError> {
     req.validate(base)?;
     let n = req.bounds.len();
@@ -596,7 +629,7 @@ fn run(
         measures: base_eval.ok(),
     };
     let (grid, min_tau) = if with_tau {
-        minimum_tau(base, req)
+        minimum_tau(base, req, tau_progress)
     } else {
         (0, None)
     };
@@ -683,7 +716,8 @@ pub struct ParetoStep {
 /// The `points` axial bounds of [`pareto_axial`] (2…50), the first one evaluated when the box has a
 /// feasible corner or centre: every other point is one independent search ([`pareto_point`]), so
 /// they can run in any order, in parallel. `progress(designs evaluated, least |F_ax| so far)` after
-/// each of the 2^n + 1 corners and centre (a worker's sign of life: up to 257 dynamic runs).
+/// each of the 2^n + 1 corners and centre (static solutions; then the objective of the corner of least
+/// |F_ax|, a dynamic run or a few).
 pub fn pareto_plan(
     base: &ReducerParams,
     req: &OptimizeRequest,
@@ -712,6 +746,8 @@ pub fn pareto_plan(
         })?;
     let mut lo = hi;
     let mut lo_x: Option<(Vec<f64>, Evaluated)> = None;
+    let mut static_least = hi;
+    let mut corners: Vec<(f64, Vec<f64>, ReducerParams)> = Vec::new();
     let unbounded = Constraints {
         max_axial_force_n: None,
         ..req.constraints
@@ -741,15 +777,29 @@ pub fn pareto_plan(
             }
         }
         if ok {
-            if let Ok(e) = evaluate(p, req.objective, &unbounded) {
-                if e.violation == 0.0 && e.intermediate_shaft_axial_n.abs() < lo {
-                    lo = e.intermediate_shaft_axial_n.abs();
-                    lo_x = Some((x, e));
+            // the constraints first, from the static solution (no time integration)
+            if let Ok(e) = evaluate(p.clone(), Objective::Tau, &unbounded) {
+                let a = e.intermediate_shaft_axial_n.abs();
+                if e.violation == 0.0 && a < hi {
+                    static_least = static_least.min(a);
+                    corners.push((a, x, p));
                 }
             }
         }
         if let Some(progress) = progress {
-            progress(c + 1, lo);
+            progress(c + 1, static_least);
+        }
+    }
+    // then the objective, in order of |F_ax| (ties in corner order), up to the first design it
+    // gives: the corner of least |F_ax| that evaluates, as one full evaluation of each would find
+    corners.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for (a, x, p) in corners {
+        if let Ok(e) = evaluate(p, req.objective, &unbounded) {
+            if e.violation == 0.0 {
+                lo = a;
+                lo_x = Some((x, e));
+                break;
+            }
         }
     }
     let reference = free.reference_objective;
@@ -802,7 +852,7 @@ pub fn pareto_point(
         },
         ..req.clone()
     };
-    let o = run(base, &r, false, progress)?;
+    let o = run(base, &r, false, progress, None)?;
     Ok(ParetoPoint {
         max_axial_force_n,
         termination: o.termination,
@@ -837,7 +887,11 @@ pub fn tau_grid_points(parameters: usize) -> usize {
 /// The seed's rule over the bounds: among the grid points that give a valid design meeting the
 /// ε_γ constraint (geometry only), the least weighted τ; the axial-force constraint is checked on
 /// the candidates in order of τ (it needs the static solution).
-fn minimum_tau(base: &ReducerParams, req: &OptimizeRequest) -> (usize, Option<Vec<f64>>) {
+fn minimum_tau(
+    base: &ReducerParams,
+    req: &OptimizeRequest,
+    tau_progress: TauProgress,
+) -> (usize, Option<Vec<f64>>) {
     let n = req.bounds.len();
     let g = tau_grid_points(n);
     let total = g.pow(n as u32);
@@ -875,7 +929,8 @@ fn minimum_tau(base: &ReducerParams, req: &OptimizeRequest) -> (usize, Option<Ve
         cands.push((tau, x));
     }
     cands.sort_by(|a, b| a.0.total_cmp(&b.0));
-    for (_, x) in cands {
+    let candidates = cands.len();
+    for (k, (_, x)) in cands.into_iter().enumerate() {
         if req.constraints.max_axial_force_n.is_none() {
             return (g, Some(x));
         }
@@ -885,10 +940,13 @@ fn minimum_tau(base: &ReducerParams, req: &OptimizeRequest) -> (usize, Option<Ve
                 p = q;
             }
         }
-        if let Ok(e) = evaluate(p, Objective::Tau, &req.constraints) {
-            if e.violation == 0.0 {
-                return (g, Some(x));
-            }
+        let feasible =
+            evaluate(p, Objective::Tau, &req.constraints).is_ok_and(|e| e.violation == 0.0);
+        if let Some(tp) = tau_progress {
+            tp(k + 1, candidates);
+        }
+        if feasible {
+            return (g, Some(x));
         }
     }
     (g, None)

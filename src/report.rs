@@ -347,6 +347,31 @@ pub fn simulate_report(design: &Design) -> Result<SimulateReport, GearError> {
     Ok(SimulateReport { tvms, dynamics })
 }
 
+/// The static part of [`simulate_report`]: its TVMS report and its dynamic model's static solution,
+/// bit for bit, without the time integration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StaticReport {
+    pub tvms: TvmsReport,
+    pub static_solution: StaticSolution,
+    pub intermediate_shaft: IntermediateShaft,
+}
+
+/// [`simulate_report`] up to the start of the time integration: the same TVMS report and the same
+/// set-up of the run (model, static solution, modes, plan, step budget), so it fails exactly when
+/// [`simulate_report`] does; what the integration gives (the response) is not computed.
+pub fn static_report(design: &Design) -> Result<StaticReport, GearError> {
+    let p = design.params();
+    let tvms = tvms_report(design, &p.tvms, true, None)?;
+    let curves = mesh_stiffness_curves(&tvms);
+    let sim = crate::dynamics::Simulation::new(design, &p.dynamics, &curves)?;
+    let static_solution = sim.static_solution().clone();
+    Ok(StaticReport {
+        tvms,
+        intermediate_shaft: IntermediateShaft::of(&static_solution),
+        static_solution,
+    })
+}
+
 /// Plain statements about what a simulate run computes for unusual but valid input (the CLI prints
 /// them on stderr, the JSON carries them as `notes`).
 pub fn simulate_notes(design: &Design) -> Vec<String> {

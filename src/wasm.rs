@@ -1176,7 +1176,9 @@ fn optimize_js<T: Serialize>(r: Result<T, GearError>) -> Result<JsValue, JsValue
 
 /// Minimise `request.objective` over `request.bounds` (Nelder–Mead, `geardyn optimize --json`: the
 /// same report and numbers, the minimum-τ design included). `on_progress(evaluations, best)` is
-/// called after every evaluation (`evaluations` times in all). Bad input throws the error object
+/// called after every evaluation (`evaluations` times in all); `on_tau_progress(checked,
+/// candidates)` after each axial-force check of the minimum-τ comparison (only under an axial
+/// bound; optional, after the search). Bad input throws the error object
 /// before any work: an unknown parameter or field (`Parse`, naming its path), inverted or invalid
 /// bounds, more than 8 parameters, weights, constraints, iterations (1…10000), tolerance
 /// (`InvalidParameter` naming the request's field). The call runs to its end: to stop it, terminate
@@ -1187,13 +1189,32 @@ pub fn optimize(
     #[wasm_bindgen(unchecked_param_type = "OptimizeRequest")] request: JsValue,
     #[wasm_bindgen(unchecked_optional_param_type = "(evaluations: number, best: number) => void")]
     on_progress: Option<js_sys::Function>,
+    #[wasm_bindgen(
+        unchecked_optional_param_type = "(checked: number, candidates: number) => void"
+    )]
+    on_tau_progress: Option<js_sys::Function>,
 ) -> Result<JsValue, JsValue> {
-    optimize_js(
-        optimize_input(&params, &request).and_then(|(p, req)| match &on_progress {
-            Some(f) => crate::optimize::optimize_with_progress(&p, &req, &js_progress(f)),
-            None => crate::optimize::optimize(&p, &req),
-        }),
-    )
+    optimize_js(optimize_input(&params, &request).and_then(|(p, req)| {
+        if on_progress.is_none() && on_tau_progress.is_none() {
+            return crate::optimize::optimize(&p, &req);
+        }
+        let fp = on_progress.as_ref().map(js_progress);
+        let tp = on_tau_progress.as_ref().map(js_progress);
+        crate::optimize::optimize_with_phases(
+            &p,
+            &req,
+            &|n, best| {
+                if let Some(fp) = &fp {
+                    fp(n, best);
+                }
+            },
+            &|k, n| {
+                if let Some(tp) = &tp {
+                    tp(k, n as f64);
+                }
+            },
+        )
+    }))
 }
 
 /// What `pareto_plan` reads of the optimum without an axial bound (an `OptimizeReport`; other

@@ -310,6 +310,7 @@ const handlers = {
 //        mode 'optimize': optimize(params, request, progress)               → point.result = OptimizeReport
 //        mode 'plan'    : pareto_plan(params, request, free_report, points, progress) → point.result = ParetoStep[]
 //                         (progress {point, designs, least_axial_n, phase: 'plan'} per corner evaluated)
+//                         (progress {point, checked, candidates, phase: 'minimum_tau'} per minimum-τ check)
 //        mode 'point'   : pareto_point(params, request, max_axial_force_n, progress) → point.result = ParetoPoint
 //   out: progress {point: index, evaluations, best, point_fraction, phase: 'search'} after every
 //        evaluation (point_fraction: evaluations / (2 · max_iterations), a rough share for the pool's
@@ -326,7 +327,8 @@ handlers.optimize = (msg, ctx) => {
   // plan: a progress message per corner evaluated (2^n + 1 dynamic runs), so the client's watchdog sees the worker alive
   if (msg.mode === 'plan') env = call(() => wasm.pareto_plan(msg.params, msg.request, msg.free_report, msg.points, (n, least) => ctx.progress({ point: index, designs: n, least_axial_n: least, point_fraction: 0, phase: 'plan' })));
   else if (msg.mode === 'point') env = call(() => wasm.pareto_point(msg.params, msg.request, msg.max_axial_force_n, progress));
-  else env = call(() => wasm.optimize(msg.params, msg.request, progress));
+  // minimum-τ phase (after the search, under an axial bound): a progress message per candidate checked
+  else env = call(() => wasm.optimize(msg.params, msg.request, progress, (checked, candidates) => ctx.progress({ point: index, checked, candidates, point_fraction: 0.95, phase: 'minimum_tau' })));
   const point = env.error ? { result: null, error: env.error } : { result: env.ok, error: null };
   ctx.emit('point', { index, point, elapsed_ms: performance.now() - t0 });
   return { ok: { index, cancelled: false } };

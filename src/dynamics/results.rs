@@ -236,6 +236,21 @@ pub struct IntermediateShaft {
     pub arrangement: &'static str,
 }
 
+impl IntermediateShaft {
+    /// The intermediate shaft's axial forces of a static solution.
+    pub fn of(static_solution: &StaticSolution) -> Self {
+        // Gear 2 is stage 1's wheel (opposite to the pinion's force), gear 3 stage 2's pinion.
+        let f2 = -static_solution.stages[0].force_z_n;
+        let f3 = static_solution.stages[1].force_z_n;
+        Self {
+            gear2_axial_n: f2,
+            gear3_axial_n: f3,
+            net_axial_n: f2 + f3,
+            arrangement: if f2 * f3 < 0.0 { "cancel" } else { "add" },
+        }
+    }
+}
+
 /// One gear.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct GearResults {
@@ -497,15 +512,7 @@ pub fn build(run: &RunRecord) -> DynamicsResults {
             }),
         }
     });
-    // Gear 2 is stage 1's wheel (opposite to the pinion's force), gear 3 stage 2's pinion.
-    let f2 = -run.static_solution.stages[0].force_z_n;
-    let f3 = run.static_solution.stages[1].force_z_n;
-    let intermediate_shaft = IntermediateShaft {
-        gear2_axial_n: f2,
-        gear3_axial_n: f3,
-        net_axial_n: f2 + f3,
-        arrangement: if f2 * f3 < 0.0 { "cancel" } else { "add" },
-    };
+    let intermediate_shaft = IntermediateShaft::of(run.static_solution);
 
     let time_series = (complete && run.dynamics.record_time_series).then(|| {
         let n = rec.len();

@@ -179,6 +179,11 @@ impl Simulation {
         &self.model
     }
 
+    /// The static solution under the mean mesh stiffness (the one the results report).
+    pub fn static_solution(&self) -> &StaticSolution {
+        &self.static_solution
+    }
+
     /// The plan (grid, step size, window).
     pub fn plan(&self) -> &RunPlan {
         &self.plan

@@ -367,6 +367,10 @@ export class OptimizeStudy {
           this.#bar(p.fraction, `${what}: ${d.designs} of ${2 ** task.request.bounds.length + 1} designs evaluated`);
           return;
         }
+        if (d.phase === 'minimum_tau') {
+          this.#bar(p.fraction, `${what}: minimum-τ check ${d.checked}/${d.candidates}`);
+          return;
+        }
         if (task.mode === 'optimize' && what === 'Search') res.history.push(d.best);
         this.#bar(p.fraction, `${what}: ${d.evaluations} evaluation${d.evaluations === 1 ? '' : 's'} · best J so far ${formatSig(d.best, 5)}`);
         this.root.dataset.evaluations = String(d.evaluations);
