@@ -62,11 +62,10 @@ const OBJECTIVES = {
 };
 
 /**
- * The pool's workers wait this long for a message while the optimiser runs (default 60 s): a search
- * is one wasm call and posts nothing while its minimum-τ grid runs — with an axial-force constraint
- * each grid candidate in τ order is a dynamic run until one is feasible (25 s native for β₁ × β₂ ∈
- * [9°, 24°]², |F_ax| ≤ 2500 N; 56.6 s silent in wasm in Node on the shared machine), which a 60 s
- * watchdog would take for a hang.
+ * The pool's workers wait this long for a message while the optimiser runs (default 60 s). Kept from
+ * when the minimum-τ phase was silent (56.6 s in wasm for β₁ × β₂ ∈ [9°, 24°]², |F_ax| ≤ 2500 N);
+ * it now posts 'minimum_tau' progress per candidate (static checks: 1492 of 1936 in 5.7 s in Node,
+ * longest gap 15 ms), so the normal watchdog would do; lowering it is left to a browser-tested change.
  */
 export const OPTIMIZE_TIMEOUT_MS = 600_000;
 
